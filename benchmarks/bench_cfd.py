@@ -6,8 +6,9 @@ Run:  .venv/bin/python benchmarks/bench_cfd.py [--repeats 3] [--repeats-calibrat
 Times, each in a fresh process writing into a temporary folder:
 
 1. the lumped-driven transients: the moving-mesh annulus on the default meshes over
-   validation.annulus_ale.DEFAULT_WINDOW_S, and the inner-hole transient of the report
-   (docs/flow2d.md);
+   validation.annulus_ale.DEFAULT_WINDOW_S, the inner-hole transient of the report
+   (docs/flow2d.md), and the one-piece damping valve over the report's window (from where
+   the holes' lumped Re falls to 200 to the maximum compression);
 2. the quasi-steady window at the paper's default window 0.10-0.15 s for every passage of
    flow2d.passages.PASSAGE_NAMES (instants with Re > 300 are reported "not solved");
 3. the calibration loop ``hpbuffer calibrate`` (default meshes, not --quick).
@@ -43,6 +44,21 @@ def _hpbuffer() -> list[str]:
     """The ``hpbuffer`` entry point of this interpreter's environment (else ``-m validation.cli``)."""
     script = Path(sys.executable).with_name("hpbuffer")
     return [str(script)] if script.exists() else [sys.executable, "-m", "validation.cli"]
+
+
+def _valve_window() -> tuple[str, str]:
+    """The one-piece valve's default window of the report: from where the holes' lumped Re falls
+    to validation.valve_cfd.TRANSIENT_START_REYNOLDS to the maximum compression (rounded down to
+    the microsecond, so that it does not pass t_max)."""
+    import math
+
+    import lumped
+    from validation.valve_cfd import start_time_s
+
+    landing = lumped.simulate(lumped.load_buffer())
+    t_max = float(landing.events["max_stroke"][0])
+    t0 = start_time_s(landing.history, t_max)
+    return f"{math.ceil(t0 * 1e6) / 1e6:.6f}", f"{math.floor(t_max * 1e6) / 1e6:.6f}"
 
 
 def _loadavg() -> str:
@@ -87,6 +103,10 @@ def main() -> None:
         ("inner_holes transient (report)", ["cfd", *HOLE_TRANSIENT], "cfd",
          args.repeats, WINDOW_LIMIT_S),
     ]
+    v0, v1 = _valve_window()
+    cases.append(("damping_valve transient (one piece, default mesh, 12 steps)",
+                  ["cfd", "--passage", "damping_valve", "--window", v0, v1, "--transient"],
+                  "cfd", args.repeats, WINDOW_LIMIT_S))
     cases += [(f"{name} quasi-steady {p0}-{p1} s",
                ["cfd", "--passage", name, "--window", p0, p1], "cfd",
                args.repeats, WINDOW_LIMIT_S) for name in PASSAGE_NAMES]

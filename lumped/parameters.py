@@ -81,6 +81,13 @@ class Spool:
 
 
 @dataclass(frozen=True)
+class DampingValve:
+    """The one-way damping valve as one domain (paper Sec. 4): what the passages leave open."""
+    chamber_length_m: float
+    spool_pocket_diameter_m: float
+
+
+@dataclass(frozen=True)
 class ParameterRecord:
     """One entry of the data file with its provenance."""
     section: str
@@ -103,6 +110,7 @@ class BufferParameters:
     one_way_valve: Holes
     annulus: Annulus
     spool: Spool
+    damping_valve: DampingValve
     path: str = ""
     records: tuple[ParameterRecord, ...] = field(default=(), compare=False, repr=False)
 
@@ -130,7 +138,8 @@ SCHEMA: dict[str, tuple[type, dict[str, str]]] = {
                  for f in dataclasses.fields(cls)})
     for name, cls in [("vehicle", Vehicle), ("oil", Oil), ("gas", Gas), ("cylinders", Cylinders),
                       ("inner_holes", Holes), ("flow_hole", FlowHole), ("spool_holes", Holes),
-                      ("one_way_valve", Holes), ("annulus", Annulus), ("spool", Spool)]
+                      ("one_way_valve", Holes), ("annulus", Annulus), ("spool", Spool),
+                      ("damping_valve", DampingValve)]
 }
 
 
@@ -264,6 +273,11 @@ def _check_geometry(b: BufferParameters, path: str) -> None:
         raise GeometryError(f"{path}: [cylinders] stroke_end_m = {b.cylinders.stroke_end_m} m is "
                             f"not below [gas] column_length_m = {b.gas.column_length_m} m: the "
                             "gas column would vanish before the stroke ends")
+    pocket = b.damping_valve.spool_pocket_diameter_m
+    if pocket >= guide:
+        raise GeometryError(f"{path}: [damping_valve] spool_pocket_diameter_m = {pocket} m is not "
+                            f"smaller than [annulus] spool_guide_diameter_m = {guide} m: the "
+                            "spool's wall would vanish")
     for name in ("inner_holes", "spool_holes", "one_way_valve"):
         if getattr(b, name).diameter_m >= b.spool.upper_end_diameter_m:
             raise GeometryError(f"{path}: [{name}] diameter_m is not smaller than the spool")

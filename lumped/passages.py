@@ -12,7 +12,8 @@ Annulus with the inner wall moving axially at U (BSL problem 2B.7):
     Q = Q_P + pi U [(r_o^2 - r_i^2) / (2 ln(r_o / r_i)) - r_i^2].
 Inertance of a tube, dP = I dQ/dt: I = c rho L / (n A), c = 1 for plug flow, 4/3 for the
 developed Poiseuille profile (its kinetic energy is 4/3 of the plug flow's), e.g. Womersley
-(1955) at low frequency.
+(1955) at low frequency; for the developed annulus profile c = A int(u^2 dA) / Q^2, which runs
+from 6/5 (plane Poiseuille, a thin gap) towards 4/3.
 """
 from __future__ import annotations
 
@@ -150,6 +151,38 @@ def annulus_resistance(inner_radius_m: float, outer_radius_m: float, length_m: f
                        viscosity_Pa_s: float) -> float:
     """Resistance dP / Q of a concentric annulus in Pa s m^-3 (inverse of the conductance)."""
     return 1.0 / annulus_conductance(inner_radius_m, outer_radius_m, length_m, viscosity_Pa_s)
+
+
+ENERGY_FACTOR_QUADRATURE_POINTS = 64
+
+
+def annulus_energy_factor(inner_radius_m: float, outer_radius_m: float) -> float:
+    """Kinetic-energy factor c of the developed annulus profile: I = c rho L / A.
+
+    Parameters
+    ----------
+    inner_radius_m, outer_radius_m : float
+        Radii r_i < r_o of the gap in m.
+
+    Returns
+    -------
+    float
+        c = A int(u^2 dA) / Q^2 (dimensionless) for u(r) proportional to
+        (r_o^2 - r^2) - (r_o^2 - r_i^2) ln(r_o / r) / ln(r_o / r_i) (BSL sec. 2.4), by
+        Gauss-Legendre quadrature (exact to round-off: the integrand is smooth on [r_i, r_o]).
+        6/5 in the thin-gap limit (plane Poiseuille).
+    """
+    import numpy as np
+
+    r_i, r_o = _annulus_radii(inner_radius_m, outer_radius_m)
+    x, w = np.polynomial.legendre.leggauss(ENERGY_FACTOR_QUADRATURE_POINTS)
+    r = r_i + 0.5 * (r_o - r_i) * (x + 1.0)
+    weights = 0.5 * (r_o - r_i) * w * 2.0 * math.pi * r
+    b = (r_o * r_o - r_i * r_i) / math.log(r_o / r_i)
+    u = (r_o * r_o - r * r) - b * np.log(r_o / r)
+    area = math.pi * (r_o * r_o - r_i * r_i)
+    q = float(np.sum(weights * u))
+    return float(area * np.sum(weights * u * u) / (q * q))
 
 
 def couette_flow_rate(inner_radius_m: float, outer_radius_m: float,

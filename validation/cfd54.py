@@ -25,6 +25,7 @@ import numpy as np
 import pandas as pd
 
 import lumped
+from flow2d.errors import CaseError
 from lumped.calibration import load_calibration
 from lumped.model import Calibration, network
 from lumped.passages import parallel_inertance, passage_inertance_kernel
@@ -37,6 +38,9 @@ from validation.passage_cfd import (InstantResult, InstantState, inertial_pressu
                                     solve_instant, unique_times)
 from validation.report_context import PROJECT_ROOT
 from validation.report_model import Figure, Section, Table
+from validation.valve_cfd import QUICK_CELLS_ACROSS as VALVE_QUICK_CELLS_ACROSS
+from validation.valve_cfd import QUICK_STEPS as VALVE_QUICK_STEPS
+from validation.valve_cfd import ValveTrace, valve_transient
 
 DEFAULT_CALIBRATION = PROJECT_ROOT / "data" / "calibration.toml"
 AGREEMENT_TOLERANCE = 0.01
@@ -66,6 +70,8 @@ class Cfd54Result:
     transient_group_dp_Pa: float = math.nan
     landing: object = field(default=None, repr=False)
     inertial: InertialLumped | None = None
+    valve: ValveTrace | None = field(default=None, repr=False)
+    valve_error: str = ""
 
     @property
     def transient_estimate_p_lower_Pa(self) -> float:
@@ -191,8 +197,14 @@ def inner_group_transient(buffer, landing, states, cells_per_radius: int | None)
 
 def compute_cfd54(buffer, calibration_path: Path | None = None, refine: int = 0,
                   transient_cells_per_radius: int | None = None,
-                  transient: bool = True) -> Cfd54Result:
-    """The 54 MPa comparison at the calibrated landing's maximum compression (see module)."""
+                  transient: bool = True, valve_cells_across: int | None = None,
+                  valve_steps: int | None = None) -> Cfd54Result:
+    """The 54 MPa comparison at the calibrated landing's maximum compression (see module).
+
+    With ``transient``, also the damping-hole transient, the inertial lumped landing and the
+    one-piece valve's transient (``valve_cells_across`` cells across its annular gap, default
+    flow2d.valve.DEFAULT_CELLS_ACROSS; ``valve_steps`` BDF2 steps, default
+    validation.valve_cfd.TRANSIENT_STEPS)."""
     calibration, raw, label = calibration_for(calibration_path)
     calibration = quasi_steady(calibration)
     landing = lumped.simulate(buffer, calibration=calibration)
@@ -211,13 +223,22 @@ def compute_cfd54(buffer, calibration_path: Path | None = None, refine: int = 0,
                            if transient else (None, math.nan))
     inertial = (inertial_lumped(buffer, calibration, raw, landing, states, trace)
                 if transient else None)
+    valve_options = {k: v for k, v in (("cells_across", valve_cells_across),
+                                       ("steps", valve_steps)) if v is not None}
+    valve, valve_error = None, ""
+    if transient:
+        try:
+            valve = valve_transient(geometry_buffer, landing, keep_solutions=True,
+                                    **valve_options)
+        except CaseError as error:
+            valve_error = str(error)
     return Cfd54Result(
         float(landing.events["max_stroke"][0]), float(p2), float(pn), float(p1), cfd_pn, cfd_p2,
         group_inertial_dp(states, UPSTREAM_GROUP, rho),
         group_inertial_dp(states, DOWNSTREAM_GROUP, rho), tuple(results.values()), label, paper,
         _p_lower_at_stroke_max(buffer, None),
         _p_lower_at_stroke_max(buffer, raw_factor_calibration(raw)) if raw else math.nan,
-        trace, transient_dp, landing, inertial)
+        trace, transient_dp, landing, inertial, valve, valve_error)
 
 
 def _p_lower_at_stroke_max(buffer, calibration) -> float:
@@ -326,7 +347,9 @@ def cfd54_section(ctx) -> Section:
 
     path = ctx.calibration_path or None
     result = compute_cfd54(ctx.buffer, path, refine=0 if ctx.quick else 1,
-                           transient_cells_per_radius=QUICK_TRANSIENT_CELLS if ctx.quick else None)
+                           transient_cells_per_radius=QUICK_TRANSIENT_CELLS if ctx.quick else None,
+                           valve_cells_across=VALVE_QUICK_CELLS_ACROSS if ctx.quick else None,
+                           valve_steps=VALVE_QUICK_STEPS if ctx.quick else None)
     _, raw, _ = calibration_for(path)
     landing = result.landing
     rows = calibration_rows(implied_buffer(ctx.buffer, raw), raw,
@@ -349,10 +372,38 @@ def cfd54_section(ctx) -> Section:
                     calibration_frame(rows)))
     tables += (Table("reynolds_flags", "Where each passage leaves the laminar range during the "
                      "compression (calibrated landing)", reynolds_flags_frame(landing)),)
+    valve_figures, valve_tables, valve_checks_, valve_text = _valve_parts(result, ctx)
     missing = () if raw else ("data/calibration.toml is missing: run `hpbuffer calibrate`",)
+    if result.valve_error:
+        missing += (f"the one-piece damping valve: {result.valve_error}",)
     return Section("cfd54", "The 54 MPa check, its pressure field and the passage calibration",
-                   cfd54_checks(result) + calibration_checks(rows), tables, figures,
-                   _paragraphs(result), missing)
+                   cfd54_checks(result) + valve_checks_ + calibration_checks(rows),
+                   tables + valve_tables, valve_figures + figures,
+                   _paragraphs(result) + valve_text, missing)
+
+
+def _valve_parts(r: Cfd54Result, ctx) -> tuple[tuple, tuple, tuple, tuple]:
+    """Figures, tables, checks and text of the one-piece valve (validation.valve_report)."""
+    if r.valve is None:
+        return (), (), (), ()
+    from validation.valve_report import (valve_checks, valve_frame, valve_history_figure,
+                                         valve_paragraph, valve_pressure_figure)
+    mu, rho = ctx.buffer.oil.viscosity_Pa_s, ctx.buffer.oil.density_kg_m3
+    frame = valve_frame(r.valve, r.landing, mu, rho)
+    figures = (
+        Figure("valve_pressure", valve_pressure_figure(r.valve, ctx.figure_dir /
+                                                       "valve_pressure.png"),
+               "The one-way damping valve as one domain at maximum compression: pressure "
+               "(absolute, MPa) from the transient CFD, cf. the paper's Fig. 10"),
+        Figure("valve_history", valve_history_figure(frame, r.inertial, ctx.figure_dir /
+                                                     "valve_history.png"),
+               "P_2, P_n and the spool branches through maximum compression: one-piece valve "
+               "CFD, lumped model, and two parallel R-I branches"),)
+    tables = (Table("valve_transient", "One-piece damping valve through maximum compression "
+                    "(CFD against the lumped model)", frame),)
+    checks = valve_checks(r.valve, r.inertial, r.paper_Pa, PAPER_SOURCE, r.landing.history,
+                          mu, rho)
+    return figures, tables, checks, (valve_paragraph(r.valve, r.inertial),)
 
 
 def _paragraphs(r: Cfd54Result) -> tuple[str, ...]:

@@ -28,7 +28,8 @@ def quick_calibration(quick_loop, tmp_path_factory):
 @pytest.fixture(scope="module")
 def quick_result(quick_calibration):
     buffer, path = quick_calibration
-    return compute_cfd54(buffer, path, refine=0, transient_cells_per_radius=6)
+    return compute_cfd54(buffer, path, refine=0, transient_cells_per_radius=6,
+                         valve_cells_across=4, valve_steps=4)
 
 
 def test_cfd_and_calibrated_lumped_agree_at_54_MPa(quick_result):

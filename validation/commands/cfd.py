@@ -11,6 +11,7 @@ import pandas as pd
 
 from flow2d.errors import CaseError
 from flow2d.passages import PASSAGE_NAMES
+from flow2d.valve import VALVE_NAME
 from lumped import DEFAULT_BUFFER_PATH, load_buffer, simulate
 from lumped.calibration import load_calibration
 
@@ -29,7 +30,8 @@ def register(subparsers) -> None:
                     "a PNG per instant and <passage>.csv (t, Q, dP, R_eff, R_HP, factor, Re, "
                     "Womersley, inertial dP).")
     parser.add_argument("--passage", required=True, metavar="NAME",
-                        help=f"one of {', '.join(PASSAGE_NAMES)}")
+                        help=f"one of {', '.join(PASSAGE_NAMES)}, or {VALVE_NAME} (the one-way "
+                             "damping valve as one domain, with --transient)")
     when = parser.add_mutually_exclusive_group(required=True)
     when.add_argument("--time", type=float, metavar="T", help="one instant, s")
     when.add_argument("--window", type=float, nargs=2, metavar=("T0", "T1"),
@@ -47,8 +49,9 @@ def register(subparsers) -> None:
                              "annulus on a moving mesh (flow2d.ale: spool wall at v_h(t), gap "
                              "length l_h0 + x_h(t)), e.g. --window 0.115 0.133")
     parser.add_argument("--quick", action="store_true",
-                        help="annulus --transient: the coarse mesh (8 cells across the gap, "
-                             "not 12)")
+                        help="--transient of the annulus or the damping valve: the coarse mesh "
+                             "(8 cells across the annulus' gap, not 12; 5 across the valve's "
+                             "gap, not 8)")
     parser.add_argument("--gap-tolerance", type=float, default=0.05, metavar="REL",
                         help="annulus --transient: the bore follows the lumped taper in "
                              "segments within which the gap changes by at most REL (default "
@@ -66,7 +69,12 @@ def register(subparsers) -> None:
 
 def _check_options(args) -> None:
     from validation.passage_cfd import check_passage
-    check_passage(args.passage)
+    if args.passage == VALVE_NAME:
+        if not (args.transient and args.window is not None):
+            raise CaseError(f"--passage {VALVE_NAME} needs --transient --window T0 T1 (T1 at "
+                            "most the maximum compression)")
+    else:
+        check_passage(args.passage)
     if args.refine < 0:
         raise CaseError(f"--refine must be >= 0, got {args.refine}")
     if args.max_instants < 1:
@@ -87,6 +95,8 @@ def run(args: argparse.Namespace) -> int:
     history = landing.history
     if args.transient and args.passage == "annulus":
         return _run_ale_annulus(args, buffer, history)
+    if args.passage == VALVE_NAME:
+        return _run_valve(args, buffer, landing)
     if args.transient:
         return _run_transient(args, buffer, history)
     if args.time is not None:
@@ -185,6 +195,57 @@ def _write_transient(out: Path, passage: str, frame, trace) -> None:
             write_vtk(field, str(tmp / f"{stem}.vtk"))
             plot_fields(field, str(tmp / f"{stem}.png"),
                         title=f"{passage} (one hole), transient, t = {row.time_s:.5f} s")
+
+
+def _run_valve(args, buffer, landing) -> int:
+    """--passage damping_valve --transient: the one-piece valve through the window
+    (validation.valve_cfd); CSV per instant, a VTK and PNG per step, the two report figures."""
+    from validation.cfd54 import calibration_for, implied_buffer
+    from validation.passage_cfd import check_times
+    from validation.valve_cfd import DEFAULT_CELLS_ACROSS, QUICK_CELLS_ACROSS, valve_transient
+    from validation.valve_report import valve_frame
+
+    t0, t1 = args.window
+    if not t1 > t0:
+        raise CaseError(f"--window: T1 = {t1!r} s must exceed T0 = {t0!r} s")
+    check_times(landing.history, (t0, t1))
+    raw = calibration_for(args.calibration)[1] if args.calibration else {}
+    cells = QUICK_CELLS_ACROSS if args.quick else DEFAULT_CELLS_ACROSS
+    try:
+        trace = valve_transient(implied_buffer(buffer, raw), landing, t0, args.steps, cells,
+                                keep_solutions=True, t_end_s=t1)
+    except CaseError as error:
+        raise CaseError(f"--window: {error}") from None
+    mu, rho = buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3
+    frame = valve_frame(trace, landing, mu, rho)
+    print(f"one-way damping valve: {trace.cells} cells, dt = {1e6 * trace.dt_s:.3g} us, "
+          f"{trace.wall_s:.1f} s")
+    for row in frame.itertuples():
+        print(f"t = {row.time_s:.6f} s  q_in = {row.flow_in_m3_s:+.4e} m3/s  P2 CFD "
+              f"{row.p_lower_cfd_MPa:.4f} MPa, lumped {row.p_lower_lumped_MPa:.4f}  Pn CFD "
+              f"{row.p_inner_cfd_MPa:.4f}, lumped {row.p_inner_lumped_MPa:.4f}  spool holes / "
+              f"gap {row.q_spool_holes_cfd_m3_s:+.3e} / {row.q_annulus_cfd_m3_s:+.3e} m3/s")
+    _write_valve(args.out, frame, trace)
+    print(f"wrote {args.out}/{VALVE_NAME}_transient.csv and {len(trace.solutions)} VTK/PNG pairs")
+    return 0
+
+
+def _write_valve(out: Path, frame, trace) -> None:
+    from flow2d.output import plot_fields, write_vtk
+    from validation.outputs import staged_directory
+    from validation.valve_report import (absolute_field, valve_history_figure,
+                                         valve_pressure_figure)
+
+    with staged_directory(out) as tmp:
+        frame.to_csv(tmp / f"{VALVE_NAME}_transient.csv", index=False)
+        valve_pressure_figure(trace, tmp / f"{VALVE_NAME}_pressure.png")
+        valve_history_figure(frame, None, tmp / f"{VALVE_NAME}_history.png")
+        for k, t in enumerate(trace.time_s):
+            field = absolute_field(trace, k)
+            stem = f"{VALVE_NAME}_t{1e3 * t:09.4f}ms"
+            write_vtk(field, str(tmp / f"{stem}.vtk"))
+            plot_fields(field, str(tmp / f"{stem}.png"),
+                        title=f"one-way damping valve, transient, t = {t:.6f} s")
 
 
 def _run_ale_annulus(args, buffer, history) -> int:

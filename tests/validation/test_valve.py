@@ -1,0 +1,155 @@
+"""The one-way damping valve as one domain (flow2d.valve, validation.valve_cfd): the ring-of-holes
+slot, the creeping-flow split against the passages' exact laws, and the transient through
+maximum compression against continuity, the inertia bounds and two parallel R-I branches."""
+import math
+
+import numpy as np
+import pytest
+import sympy
+
+import lumped
+from flow2d.errors import CaseError
+from flow2d.post import plane_pressure_Pa
+from flow2d.solver import solve_steady
+from flow2d.valve import ValveGeometry, branch_flows_m3_s, valve_case
+from lumped.errors import GeometryError
+from lumped.passages import (annulus_conductance, annulus_energy_factor,
+                             hagen_poiseuille_resistance)
+from validation.cfd54 import calibration_for, implied_buffer, quasi_steady
+from validation.valve_cfd import (ring_equivalent, valve_geometry, valve_transient)
+from validation.valve_report import (circuit_spool_flow, plate_inertance_bounds, valve_checks)
+
+MU, RHO = 0.031, 890.0
+
+
+def test_annulus_energy_factor_matches_the_exact_integral_and_the_thin_gap_limit():
+    r = sympy.symbols("r", positive=True)
+    ri, ro = sympy.Integer(1), sympy.Integer(2)
+    u = (ro**2 - r**2) - (ro**2 - ri**2) * sympy.log(ro / r) / sympy.log(ro / ri)
+    q = sympy.integrate(u * 2 * sympy.pi * r, (r, ri, ro))
+    e = sympy.integrate(u**2 * 2 * sympy.pi * r, (r, ri, ro))
+    exact = float(sympy.pi * (ro**2 - ri**2) * e / q**2)
+    assert annulus_energy_factor(1.0, 2.0) == pytest.approx(exact, rel=1e-12)
+    # a thin gap is plane Poiseuille flow: kinetic energy 6/5 of the plug flow's
+    assert annulus_energy_factor(1.0, 1.0 + 1e-4) == pytest.approx(1.2, rel=1e-6)
+
+
+@pytest.mark.parametrize("diameter_m, count", [(0.001424532, 12), (0.004, 4), (0.002, 24)])
+def test_ring_slot_has_the_holes_resistance_and_developed_inertance(diameter_m, count):
+    ring = ring_equivalent(diameter_m, count)
+    length = 0.04
+    r_holes = hagen_poiseuille_resistance(diameter_m, length, MU, count)
+    r_slot = 1.0 / annulus_conductance(ring.inner_radius_m, ring.outer_radius_m, length, MU)
+    assert r_slot == pytest.approx(r_holes, rel=1e-9)
+    area = math.pi * (ring.outer_radius_m**2 - ring.inner_radius_m**2)
+    inertance_slot = annulus_energy_factor(ring.inner_radius_m, ring.outer_radius_m) / area
+    inertance_holes = (4.0 / 3.0) / (count * math.pi * diameter_m**2 / 4.0)
+    assert inertance_slot == pytest.approx(inertance_holes, rel=1e-9)
+    assert ring.inner_radius_m > 0
+
+
+def test_a_single_hole_cannot_be_a_ring():
+    with pytest.raises(CaseError, match="too few holes"):
+        ring_equivalent(0.0016, 1)
+
+
+def test_overlapping_parts_are_refused_with_the_parameter_named():
+    buffer = lumped.load_buffer()
+    g = valve_geometry(buffer, 0.08, 0.05)
+    from dataclasses import replace
+    with pytest.raises(CaseError, match="pocket_radius_m"):
+        replace(g, pocket_radius_m=0.0396)
+    with pytest.raises(CaseError, match="l_3"):
+        valve_geometry(buffer, 0.08, 0.02)
+    with pytest.raises(GeometryError, match=r"buffer.toml: \[damping_valve\] spool_pocket"):
+        lumped.load_buffer().with_values({("damping_valve", "spool_pocket_diameter_m"): 0.08})
+
+
+def _band_conductances(g: ValveGeometry):
+    hole = 1.0 / hagen_poiseuille_resistance(2 * g.flow_hole_radius_m, g.plate_length_m, MU)
+    ring = annulus_conductance(g.inner_ring.inner_radius_m, g.inner_ring.outer_radius_m,
+                                     g.plate_length_m, MU)
+    spool = 1.0 / hagen_poiseuille_resistance(g.spool_ring.hole_diameter_m,
+                                              g.spool_holes_length_m, MU, g.spool_ring.count)
+    gap = annulus_conductance(g.guide_radius_m, g.chamber_radius_m, g.spool_length_m, MU)
+    return hole, ring, spool, gap
+
+
+def test_creeping_flow_splits_as_the_passages_exact_laws():
+    """Stokes flow (Re ~ 1e-3): each pair of parallel passages shares the flow by its
+    conductances. Through the plate both passages are long (L/a = 50 and 43) and the
+    Poiseuille laws alone fix the split to within the entrance and exit losses (Sampson's
+    3 mu / a^3 is 3 pi a / (8 L) = 2.4 % of the flow hole's R). Through the spool the
+    spool-hole slot is short (L/a = 15): its Sampson loss, 7.9 %, enters the reference."""
+    g = valve_geometry(lumped.load_buffer(), 0.08, 0.05)
+    q = 1e-7
+    case = valve_case(g, q, MU, RHO, cells_across=8)
+    solution = solve_steady(case.problem)
+    flows = branch_flows_m3_s(solution, g, case.planes_z_m)
+    hole, ring, spool, gap = _band_conductances(g)
+    assert flows["flow_hole"] / q == pytest.approx(hole / (hole + ring), rel=0.03)
+    a = 0.5 * g.spool_ring.hole_diameter_m
+    spool_with_sampson = spool / (1.0 + 3.0 * math.pi * a / (8.0 * g.spool_holes_length_m))
+    assert flows["annulus"] / q == pytest.approx(gap / (spool_with_sampson + gap), rel=0.03)
+    assert flows["annulus"] / q > gap / (spool + gap)  # the short holes' losses push oil there
+    planes = case.planes_z_m
+    dp_plate = (plane_pressure_Pa(solution, planes["inlet_plane"])
+                - plane_pressure_Pa(solution, planes["inner_chamber"]))
+    assert dp_plate == pytest.approx(q / (hole + ring), rel=0.05)
+
+
+@pytest.fixture(scope="module")
+def trace_and_landing():
+    buffer = lumped.load_buffer()
+    calibration, raw, _ = calibration_for(None)
+    landing = lumped.simulate(buffer, calibration=quasi_steady(calibration))
+    geometry_buffer = implied_buffer(buffer, raw)
+    return valve_transient(geometry_buffer, landing, steps=4, cells_across=4), landing
+
+
+def test_transient_conserves_the_inlet_flow_through_each_cut(trace_and_landing):
+    trace, _ = trace_and_landing
+    q_in = np.array(trace.flow_in_m3_s)
+    f = {k: np.array(v) for k, v in trace.branch_flows_m3_s.items()}
+    scale = np.max(np.abs(q_in))
+    assert np.max(np.abs(f["flow_hole"] + f["inner_holes"] - q_in)) < 1e-9 * scale
+    assert np.max(np.abs(f["spool_holes"] + f["annulus"] - q_in)) < 1e-9 * scale
+    assert abs(q_in[-1]) < 1e-3 * scale  # the march ends at maximum compression (zero flow)
+
+
+def test_inertial_pressure_at_zero_flow_lies_between_plug_and_developed_flow(trace_and_landing):
+    trace, _ = trace_and_landing
+    plug, developed = plate_inertance_bounds(trace, RHO)
+    rate = np.gradient(np.array(trace.flow_in_m3_s), np.array(trace.time_s))[-1]
+    assert rate < 0  # the oil decelerates with the stroke
+    dp = trace.p_lower_Pa[-1] - trace.p_inner_Pa[-1]
+    assert plug * rate > dp > developed * rate  # both negative: |plug| < |dp| < |developed|
+
+
+def test_spool_branches_share_the_deceleration_like_two_r_i_branches(trace_and_landing):
+    trace, _ = trace_and_landing
+    circuit = circuit_spool_flow(trace, MU, RHO)
+    cfd = np.array(trace.branch_flows_m3_s["spool_holes"])
+    scale = np.max(np.abs(cfd))
+    assert np.max(np.abs(cfd - circuit)) < 0.05 * scale
+    # the annular gap (lower inertance) reverses while the spool holes keep flowing
+    assert trace.branch_flows_m3_s["annulus"][-1] < 0 < trace.branch_flows_m3_s["spool_holes"][-1]
+
+
+def test_valve_p_lower_is_the_papers_54_MPa_within_3_percent(trace_and_landing):
+    trace, landing = trace_and_landing
+    checks = {c.name: c for c in valve_checks(trace, None, 54e6, "paper", landing.history,
+                                              MU, RHO)}
+    assert checks["cfd54.valve_cfd_vs_paper"].passed
+    assert checks["cfd54.valve_continuity"].passed
+    assert checks["cfd54.valve_plate_inertia"].passed
+    assert not checks["cfd54.valve_spool_split"].gating
+
+
+def test_moving_spool_and_late_start_are_refused(trace_and_landing):
+    _, landing = trace_and_landing
+    buffer = lumped.load_buffer()
+    with pytest.raises(CaseError, match="spool moves"):
+        valve_transient(buffer, landing, t_start_s=0.01, cells_across=4)
+    with pytest.raises(CaseError, match="before the maximum compression"):
+        valve_transient(buffer, landing, t_start_s=0.2, cells_across=4)

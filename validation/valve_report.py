@@ -1,0 +1,301 @@
+"""The one-piece damping valve in the cfd54 section: its checks, its table, its figures.
+
+References the valve's transient is held against (none of them is the valve's own output):
+
+* the lumped model with the fitted oil inertance (validation.inertance_fit), at its maximum
+  compression: the gating 1 % check of issue 4, acceptance 3, and the paper's 54 MPa (3 %);
+* continuity: each cut through the valve (the bottom plate, the spool) carries the inlet flow;
+* the plug-flow and developed-flow inertances of the valve's own passages at t_max, where the
+  flow is zero and the whole pressure drop is inertial (Womersley's low-frequency limit is the
+  developed one, a suddenly started flow the plug one);
+* two parallel branches with resistance R_k and inertance I_k (the spool holes and the annular
+  gap, Hagen-Poiseuille and the exact annulus law with their developed-flow inertances) driven
+  by the same inlet flow: how they share the deceleration.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+from scipy.integrate import solve_ivp
+
+from flow2d.valve import ring_pitch_gap_m
+from lumped.passages import (annulus_conductance_kernel, annulus_energy_factor,
+                             hagen_poiseuille_kernel, passage_inertance_kernel)
+
+from validation.checks import make_check
+from validation.passage_cfd import unique_times
+from validation.valve_cfd import ROUND_HOLE_ENERGY_FACTOR, ValveTrace
+
+AGREEMENT_TOLERANCE = 0.01
+PAPER_TOLERANCE = 0.03
+CONTINUITY_TOLERANCE = 1e-6
+CIRCUIT_TOLERANCE = 0.10
+
+
+def _slot_area_m2(r_i: float, r_o: float) -> float:
+    return math.pi * (r_o * r_o - r_i * r_i)
+
+
+def plate_inertance_bounds(trace: ValveTrace, rho: float) -> tuple[float, float]:
+    """(plug, developed) inertance of the bottom plate's passages in parallel (flow hole on the
+    axis, the damping-hole slot), Pa s^2 m^-3, as the valve's mesh holds them."""
+    g = trace.geometry
+    a_hole = math.pi * g.flow_hole_radius_m ** 2
+    ring = g.inner_ring
+    a_slot = _slot_area_m2(ring.inner_radius_m, ring.outer_radius_m)
+    c_slot = annulus_energy_factor(ring.inner_radius_m, ring.outer_radius_m)
+    length = g.plate_length_m
+
+    def parallel(c_hole, c_ring):
+        return 1.0 / (1.0 / passage_inertance_kernel(a_hole, length, rho, 1, c_hole)
+                      + 1.0 / passage_inertance_kernel(a_slot, length, rho, 1, c_ring))
+    return parallel(1.0, 1.0), parallel(ROUND_HOLE_ENERGY_FACTOR, c_slot)
+
+
+def spool_branches(trace: ValveTrace, viscosity_Pa_s: float, rho: float):
+    """(R, I) of the spool-hole ring and of the annular gap: their holes' Hagen-Poiseuille
+    resistance and developed inertance (what the slot was made to carry), and the exact
+    annulus law with its developed-flow inertance, SI."""
+    g = trace.geometry
+    ring = g.spool_ring
+    r_holes = hagen_poiseuille_kernel(ring.hole_diameter_m, g.spool_holes_length_m,
+                                      viscosity_Pa_s, ring.count)
+    i_holes = passage_inertance_kernel(math.pi * ring.hole_diameter_m ** 2 / 4.0,
+                                       g.spool_holes_length_m, rho, ring.count,
+                                       ROUND_HOLE_ENERGY_FACTOR)
+    ri, ro = g.guide_radius_m, g.chamber_radius_m
+    r_gap = 1.0 / annulus_conductance_kernel(ri, ro, g.spool_length_m, viscosity_Pa_s)
+    i_gap = passage_inertance_kernel(_slot_area_m2(ri, ro), g.spool_length_m, rho, 1,
+                                     annulus_energy_factor(ri, ro))
+    return (r_holes, i_holes), (r_gap, i_gap)
+
+
+def circuit_spool_flow(trace: ValveTrace, viscosity_Pa_s: float, rho: float) -> np.ndarray:
+    """Flow of the spool-hole branch (m^3/s) at the trace's times from two parallel R-I
+    branches driven by the trace's inlet flow: dp = R_k Q_k + I_k dQ_k/dt, Q_1 + Q_2 = q_in,
+    i.e. (I_1 + I_2) Q_1' = R_2 q_in + I_2 q_in' - (R_1 + R_2) Q_1, started from the CFD's
+    own split at the first instant (its steady start)."""
+    (r1, i1), (r2, i2) = spool_branches(trace, viscosity_Pa_s, rho)
+    t = np.array(trace.time_s)
+    q = np.array(trace.flow_in_m3_s)
+    rate = np.gradient(q, t)
+
+    def rhs(time_s, y):
+        q_in = np.interp(time_s, t, q)
+        dq = np.interp(time_s, t, rate)
+        return [(r2 * q_in + i2 * dq - (r1 + r2) * y[0]) / (i1 + i2)]
+    q1_0 = trace.branch_flows_m3_s["spool_holes"][0]
+    sol = solve_ivp(rhs, (t[0], t[-1]), [q1_0], t_eval=t, rtol=1e-10, atol=1e-16,
+                    method="LSODA", max_step=(t[-1] - t[0]) / 50)
+    return sol.y[0]
+
+
+def lumped_columns(trace: ValveTrace, history) -> dict[str, np.ndarray]:
+    """The lumped history's P_2, P_n and branch flows at the trace's instants."""
+    h = unique_times(history)
+    t = h["time_s"].to_numpy()
+    at = np.array(trace.time_s)
+    names = {"p_lower_Pa": "p_lower_Pa", "p_inner_Pa": "p_inner_Pa",
+             "flow_hole": "q_flow_hole_m3_s", "inner_holes": "q_inner_holes_m3_s",
+             "spool_holes": "q_spool_holes_m3_s", "annulus": "q_annulus_m3_s"}
+    return {k: np.interp(at, t, h[c].to_numpy()) for k, c in names.items()}
+
+
+def valve_frame(trace: ValveTrace, landing, viscosity_Pa_s: float, rho: float) -> pd.DataFrame:
+    """Per instant of the march: the inlet flow, CFD and lumped P_2 and P_n, and each branch's
+    flow from the CFD, the lumped model and (spool holes) the parallel R-I branches."""
+    lumped = lumped_columns(trace, landing.history)
+    circuit = circuit_spool_flow(trace, viscosity_Pa_s, rho)
+    rows = []
+    for k, t in enumerate(trace.time_s):
+        row = {"time_s": t, "flow_in_m3_s": trace.flow_in_m3_s[k],
+               "p_lower_cfd_MPa": trace.p_lower_Pa[k] / 1e6,
+               "p_lower_lumped_MPa": lumped["p_lower_Pa"][k] / 1e6,
+               "p_inner_cfd_MPa": trace.p_inner_Pa[k] / 1e6,
+               "p_inner_lumped_MPa": lumped["p_inner_Pa"][k] / 1e6,
+               "p_upper_MPa": trace.p_upper_Pa[k] / 1e6,
+               "reynolds_plate": trace.reynolds_plate[k]}
+        for name, values in trace.branch_flows_m3_s.items():
+            row[f"q_{name}_cfd_m3_s"] = values[k]
+            row[f"q_{name}_lumped_m3_s"] = lumped[name][k]
+        row["q_spool_holes_circuit_m3_s"] = circuit[k]
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str,
+                 history, viscosity_Pa_s: float, rho: float) -> tuple:
+    """The valve's checks (see the module): P_2 at t_max against the inertial lumped model and
+    the paper (gating), continuity, the inertia bounds, and the R-I split (findings)."""
+    p2 = trace.p_lower_Pa[-1]
+    t_max = trace.time_s[-1]
+    checks = [make_check(
+        "cfd54.valve_cfd_vs_inertial_lumped", "one-piece valve CFD p_lower at maximum "
+        "compression vs the lumped p_lower with the calibrated oil inertance", p2,
+        inertial.p_lower_Pa, "lumped model with the oil inertance (validation.inertance_fit)",
+        AGREEMENT_TOLERANCE, unit="Pa",
+        note=f"the whole valve (lower chamber, bottom plate, inner chamber, spool, upper chamber;"
+             f" {trace.cells} cells, dt = {1e6 * trace.dt_s:.3g} us) marched from its steady "
+             f"state at t = {trace.time_s[0]:.6f} s to t_max = {t_max:.6f} s with the lumped "
+             "displaced flow at its inlet; the inertance was fitted to the damping-hole "
+             "transient, not to this run")] if inertial is not None else []
+    checks.append(make_check(
+        "cfd54.valve_cfd_vs_paper", "one-piece valve CFD p_lower at maximum compression vs the "
+        "paper's Fluent peak", p2, paper_Pa, paper_source, PAPER_TOLERANCE, unit="Pa"))
+    flows = trace.branch_flows_m3_s
+    q_in = np.array(trace.flow_in_m3_s)
+    plate = np.array(flows["flow_hole"]) + np.array(flows["inner_holes"])
+    spool = np.array(flows["spool_holes"]) + np.array(flows["annulus"])
+    scale = float(np.max(np.abs(q_in)))
+    worst = float(max(np.max(np.abs(plate - q_in)), np.max(np.abs(spool - q_in)))) / scale
+    checks.append(make_check(
+        "cfd54.valve_continuity", "largest |sum of branch flows - inlet flow| over the march, "
+        "relative to the largest inlet flow", worst, 0.0, "continuity (incompressible oil)",
+        CONTINUITY_TOLERANCE, kind="absolute",
+        note="through the bottom plate (flow hole + damping-hole slot) and through the spool "
+             "(spool-hole slot + annular gap) at every instant"))
+    rate = float(np.gradient(q_in, np.array(trace.time_s))[-1])
+    plug, developed = plate_inertance_bounds(trace, rho)
+    dp_plate = trace.p_lower_Pa[-1] - trace.p_inner_Pa[-1]
+    c_eff = dp_plate / (plug * rate)
+    c_dev = developed / plug
+    checks.append(make_check(
+        "cfd54.valve_plate_inertia", "bottom plate's inertial dP at t_max over the plug-flow "
+        "estimate rho L/A dQ/dt (must lie between 1 and the developed profile's factor)",
+        c_eff, 0.5 * (1.0 + c_dev), "plug flow (1) and developed flow "
+        f"({c_dev:.4f}) inertance of the plate's passages", 0.5 * (c_dev - 1.0),
+        kind="absolute",
+        note=f"P2 - Pn = {dp_plate / 1e6:+.4f} MPa at zero flow, dQ/dt = {rate:.4g} m3/s2; "
+             f"plug {plug * rate / 1e6:+.4f} MPa, developed {developed * rate / 1e6:+.4f} MPa"))
+    circuit = circuit_spool_flow(trace, viscosity_Pa_s, rho)
+    q_spool = flows["spool_holes"][-1]
+    lumped_spool = float(lumped_columns(trace, history)["spool_holes"][-1])
+    checks.append(make_check(
+        "cfd54.valve_spool_split", "spool-hole branch flow at t_max, CFD vs two parallel R-I "
+        "branches (spool holes, annular gap) driven by the same inlet flow", q_spool,
+        float(circuit[-1]), "parallel R-I branches: Hagen-Poiseuille and the exact annulus law "
+        "with developed-flow inertances", CIRCUIT_TOLERANCE, unit="m3/s", gating=False,
+        note=f"at zero inlet flow the oil circulates: spool holes {q_spool:+.3e}, annular gap "
+             f"{flows['annulus'][-1]:+.3e} m3/s (CFD); the quasi-steady lumped split gives "
+             f"{lumped_spool:+.3e} m3/s through the spool holes. The gap, of lower inertance, "
+             "takes most of the deceleration and reverses: a sharing by 1/I on this 0.1 ms "
+             "scale, by 1/R (eq. 10) only on scales beyond I/R"))
+    dp_down = trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1]
+    checks.append(make_check(
+        "cfd54.valve_downstream_inertia", "one-piece valve CFD P_n - P_1 at t_max (the lumped "
+        "model has no inertance on the P_n -> P_1 group: its P_n - P_1 is 0 there)",
+        trace.p_inner_Pa[-1], trace.p_upper_Pa[-1], "lumped model (P_n = P_1 at zero flow)",
+        AGREEMENT_TOLERANCE, unit="Pa", gating=False,
+        note=f"{dp_down / 1e6:+.4f} MPa ({100 * dp_down / trace.p_upper_Pa[-1]:+.2f} % of P_1): "
+             "the part of the oil's inertia the lumped model leaves out"))
+    return tuple(checks)
+
+
+def valve_paragraph(trace: ValveTrace, inertial) -> str:
+    """What the one-piece valve is and what it gave (for the section's text)."""
+    g = trace.geometry
+    ring, spool = g.inner_ring, g.spool_ring
+    p2 = trace.p_lower_Pa[-1]
+    against = (f", {100 * (p2 / inertial.p_lower_Pa - 1):+.2f} % from the lumped model with "
+               f"the oil inertance ({inertial.p_lower_Pa / 1e6:.3f} MPa)" if inertial else "")
+    return (
+        "The one-way damping valve as one domain, like the paper's Fluent model (flow2d.valve; "
+        "dimensions the paper omits are the [damping_valve] entries of data/buffer.toml, marked "
+        "assumed): lower chamber, the bottom plate with the flow hole on the axis and the "
+        f"{ring.count} damping holes as an annular slot (r = {1e3 * ring.inner_radius_m:.3f}-"
+        f"{1e3 * ring.outer_radius_m:.3f} mm), the inner chamber, the seated spool with its "
+        f"{spool.count} damping holes as a slot (r = {1e3 * spool.inner_radius_m:.3f}-"
+        f"{1e3 * spool.outer_radius_m:.3f} mm; the one-way valve closed) and the annular gap "
+        f"({1e3 * g.gap_m:.3f} mm wide, {1e3 * g.spool_length_m:.1f} mm long), the upper "
+        "chamber. Each slot has its holes' Hagen-Poiseuille resistance and developed-flow "
+        "inertance; its entrance and exit losses are a slot's (on the slots' mean circles the "
+        f"holes would leave {1e3 * ring_pitch_gap_m(ring):.2f} and "
+        f"{1e3 * ring_pitch_gap_m(spool):.2f} mm of wall between them). Marched with BDF2 from its "
+        f"steady state at t = {trace.time_s[0]:.6f} s (plate Re {trace.reynolds_plate[0]:.0f}) "
+        f"to maximum compression ({trace.cells} cells, {len(trace.time_s) - 1} steps, "
+        f"{trace.wall_s:.0f} s), it gives p_lower = {p2 / 1e6:.3f} MPa there{against} and "
+        f"P_n - P_1 = {(trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1]) / 1e6:+.3f} MPa, the "
+        "inertia of the spool group that the lumped model lacks. At its steady start the jet "
+        "of the damping-hole slot feeds the coaxial spool-hole slot 10 mm above it, so the "
+        "annular gap carries less than eq. 10's share; the coaxial rings are the "
+        "axisymmetric domain's, not the buffer's, whose holes need not line up.")
+
+
+def valve_pressure_figure(trace: ValveTrace, path):
+    """The valve's pressure field at maximum compression (absolute, MPa), cf. paper Fig. 10."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import LineCollection
+
+    from flow2d.output import wall_segments
+
+    solution = absolute_field(trace, len(trace.solutions) - 1)
+    m = solution.mesh
+    zc, rc = np.meshgrid(m.zc_m, m.rc_m, indexing="ij")
+    fig, ax = plt.subplots(figsize=(10.0, 4.2))
+    cs = ax.contourf(zc * 1e3, rc * 1e3, np.ma.masked_invalid(solution.p_cells_Pa / 1e6),
+                     levels=40, cmap="jet")
+    fig.colorbar(cs, ax=ax, label="p (MPa)", format="%.3f")
+    ax.add_collection(LineCollection([s * 1e3 for s in wall_segments(solution)], colors="k",
+                                     linewidths=0.6))
+    ax.set_xlabel("z (mm): lower chamber | bottom plate | inner chamber | spool | upper chamber")
+    ax.set_ylabel("r (mm)")
+    ax.set_title(f"One-way damping valve at maximum compression, t = {trace.time_s[-1]:.5f} s: "
+                 f"p_lower {trace.p_lower_Pa[-1] / 1e6:.3f} MPa (cf. paper Fig. 10, ~54 MPa)",
+                 fontsize=9)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def absolute_field(trace: ValveTrace, k: int):
+    """The k-th kept solution with absolute pressures: its outlet at the lumped P_1 (Pa)."""
+    import dataclasses
+
+    from flow2d.post import plane_pressure_Pa
+    solution = trace.solutions[k]
+    outlet = plane_pressure_Pa(solution, float(solution.mesh.z_nodes_m[-1]))
+    return dataclasses.replace(solution,
+                               p_cells_Pa=solution.p_cells_Pa + trace.p_upper_Pa[k] - outlet)
+
+
+def valve_history_figure(frame: pd.DataFrame, inertial, path):
+    """P_2(t), P_n(t) and the spool branches through maximum compression: CFD and lumped."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = 1e3 * frame["time_s"]
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11.0, 4.0))
+    a.plot(t, frame["p_lower_cfd_MPa"], "o-", label="P2, one-piece valve CFD")
+    a.plot(t, frame["p_lower_lumped_MPa"], "--", label="P2, lumped (quasi-steady)")
+    a.plot(t, frame["p_inner_cfd_MPa"], "s-", ms=3, label="Pn, CFD")
+    a.plot(t, frame["p_upper_MPa"], ":", label="P1 = Pa (lumped)")
+    if inertial is not None:
+        a.axhline(inertial.p_lower_Pa / 1e6, color="k", ls="-.", lw=1.0,
+                  label=f"P2, lumped with oil inertance, at its own t_max = "
+                        f"{1e3 * inertial.time_s:.2f} ms")
+    a.axhline(54.0, color="grey", lw=0.8, label="paper, Fig. 10: about 54 MPa")
+    a.set_xlabel("t (ms)")
+    a.set_ylabel("p (MPa)")
+    a.legend(fontsize=7)
+    a.grid(alpha=0.3)
+    for name, style in (("spool_holes", "o-"), ("annulus", "s-")):
+        b.plot(t, 1e6 * frame[f"q_{name}_cfd_m3_s"], style, ms=3, label=f"{name}, CFD")
+        b.plot(t, 1e6 * frame[f"q_{name}_lumped_m3_s"], "--", label=f"{name}, lumped")
+    b.plot(t, 1e6 * frame["q_spool_holes_circuit_m3_s"], "k:", label="spool holes, R-I branches")
+    b.set_xlabel("t (ms)")
+    b.set_ylabel("Q (cm3/s)")
+    b.legend(fontsize=7)
+    b.grid(alpha=0.3)
+    fig.suptitle("One-way damping valve through maximum compression", fontsize=10)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
