@@ -1,0 +1,66 @@
+"""Mesh study of the one-piece damping valve: P2 at maximum compression on three meshes, with
+the apparent order and the grid convergence index (Celik et al. 2008, validation.gci).
+
+Run:  .venv/bin/python benchmarks/valve_mesh_study.py [--cells 4 7 12] [--steps 12]
+
+Each mesh runs the report's transient (calibrated quasi-steady landing, the calibration's
+implied d_5, start where the holes' lumped Re falls to 200, BDF2 to t_max) with
+``cells_across`` cells across the annular gap; h = (fluid area / N)^(1/2). Prints P2, P_n - P_1
+and the spool-hole flow at t_max per mesh, then the GCI of P2 and of the plate's inertial
+drop P2 - P_n. Not a test (minutes).
+"""
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+
+import lumped
+from validation.cfd54 import calibration_for, implied_buffer, quasi_steady
+from validation.gci import grid_convergence_index
+from validation.valve_cfd import TRANSIENT_STEPS, valve_transient
+
+
+def _fluid_area_m2(trace) -> float:
+    """Meridional fluid area of the first kept solution's mesh, m^2."""
+    m = trace.solutions[0].mesh
+    dz, dr = np.diff(m.z_nodes_m), np.diff(m.r_nodes_m)
+    return float(np.sum(np.outer(dz, dr)[m.active]))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--cells", type=int, nargs=3, default=(4, 7, 12), metavar="N",
+                        help="cells across the annular gap, coarse to fine (default 4 7 12)")
+    parser.add_argument("--steps", type=int, default=TRANSIENT_STEPS)
+    args = parser.parse_args()
+    buffer = lumped.load_buffer()
+    calibration, raw, label = calibration_for(None)
+    landing = lumped.simulate(buffer, calibration=quasi_steady(calibration))
+    geometry_buffer = implied_buffer(buffer, raw)
+    print(f"calibration: {label}; steps {args.steps}")
+    rows = []
+    for cells in args.cells:
+        start = time.perf_counter()
+        trace = valve_transient(geometry_buffer, landing, steps=args.steps, cells_across=cells,
+                                keep_solutions=True)
+        h = np.sqrt(_fluid_area_m2(trace) / trace.cells)
+        rows.append((h, trace.p_lower_Pa[-1], trace.p_lower_Pa[-1] - trace.p_inner_Pa[-1],
+                     trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1],
+                     trace.branch_flows_m3_s["spool_holes"][-1]))
+        print(f"{cells:3d} cells across the gap: {trace.cells:6d} cells, h = {1e6 * h:.2f} um, "
+              f"P2 = {rows[-1][1] / 1e6:.4f} MPa, P2 - Pn = {rows[-1][2] / 1e6:+.4f} MPa, "
+              f"Pn - P1 = {rows[-1][3] / 1e6:+.4f} MPa, q_spool_holes = {rows[-1][4]:+.4e} m3/s "
+              f"({time.perf_counter() - start:.1f} s)", flush=True)
+    fine_first = rows[::-1]
+    hs = [r[0] for r in fine_first]
+    for k, name in ((1, "P2"), (2, "P2 - Pn")):
+        g = grid_convergence_index(hs, [r[k] for r in fine_first])
+        print(f"{name}: apparent order {g.order:.2f}, extrapolated {g.extrapolated / 1e6:.4f} MPa, "
+              f"GCI_fine {100 * g.gci_fine:.3f} %, asymptotic ratio {g.asymptotic_ratio:.3f}"
+              f"{' (oscillatory)' if g.oscillatory else ''}")
+
+
+if __name__ == "__main__":
+    main()
