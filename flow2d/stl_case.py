@@ -176,6 +176,14 @@ def passage_profile(buffer, name: str) -> Profile:
 def export_passage_surface(buffer, name: str, path, sections: int | None = None) -> float:
     """Write the passage ``name`` revolved into 3-D (format from the suffix: .stl, .glb, ...).
 
+    Returns the volume of the true solid of revolution, m^3 (see :func:`export_profile_surface`).
+    """
+    return export_profile_surface(passage_profile(buffer, name), path, sections)
+
+
+def export_profile_surface(profile: Profile, path, sections: int | None = None) -> float:
+    """Write ``profile`` revolved into 3-D (format from the suffix: .stl, .glb, ...).
+
     Returns the volume of the true solid of revolution, m^3 (the facetted surface's volume
     with the facetting factor undone, see :func:`flow2d.revolve.exact_volume_m3`).
     """
@@ -184,6 +192,6 @@ def export_passage_surface(buffer, name: str, path, sections: int | None = None)
     n = DEFAULT_SECTIONS if sections is None else int(sections)
     if n < 3:
         raise CaseError(f"sections must be >= 3, got {sections!r}")
-    surface = revolve_profile(passage_profile(buffer, name), n)
+    surface = revolve_profile(profile, n)
     surface.export(str(path))
     return exact_volume_m3(surface, n)

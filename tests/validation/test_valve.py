@@ -153,3 +153,31 @@ def test_moving_spool_and_late_start_are_refused(trace_and_landing):
         valve_transient(buffer, landing, t_start_s=0.01, cells_across=4)
     with pytest.raises(CaseError, match="before the maximum compression"):
         valve_transient(buffer, landing, t_start_s=0.2, cells_across=4)
+
+
+def test_valve_revolves_into_a_watertight_surface_with_the_fluid_volume(tmp_path):
+    """Two solid islands (the plate's web between the flow hole and its slot, the spool body)
+    and the spool's central plug become inward-facing shells: the surface's volume (facetting
+    undone) is the fluid's, 2 pi sum(r dA) of the mesh."""
+    import subprocess
+    import sys
+
+    import trimesh
+
+    from flow2d.revolve import exact_volume_m3, profile_loops, revolve_profile
+    from flow2d.valve import valve_profile
+
+    g = valve_geometry(lumped.load_buffer(), 0.08, 0.05)
+    profile = valve_profile(g)
+    assert len(profile_loops(profile)) == 3  # the outer boundary and two islands
+    surface = revolve_profile(profile)
+    assert surface.is_watertight and surface.body_count == 4
+    mesh = valve_case(g, 1e-6, MU, RHO, cells_across=4).problem.mesh
+    area = np.outer(np.diff(mesh.z_nodes_m), np.diff(mesh.r_nodes_m)) * mesh.rc_m[None, :]
+    fluid = 2.0 * np.pi * np.sum(area[mesh.active])
+    assert exact_volume_m3(surface) == pytest.approx(fluid, rel=1e-9)
+    out = tmp_path / "valve.stl"
+    done = subprocess.run([sys.executable, "-m", "validation.cli", "geometry", "--passage",
+                           "damping_valve", "--out", str(out)], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert trimesh.load(out).is_watertight

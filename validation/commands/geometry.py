@@ -29,7 +29,9 @@ def register(subparsers) -> None:
                     "through a meridional plane, meshes it and reports R = dP/Q between its "
                     "inlet (lowest-z face, by default) and outlet planes.")
     source = parser.add_mutually_exclusive_group(required=True)
-    source.add_argument("--passage", metavar="NAME", help=f"one of {', '.join(PASSAGE_NAMES)}")
+    source.add_argument("--passage", metavar="NAME",
+                        help=f"one of {', '.join(PASSAGE_NAMES)}, or damping_valve (the one-way "
+                             "damping valve as one domain, at maximum compression)")
     source.add_argument("--from-stl", metavar="FILE", help="closed surface of the fluid region")
     parser.add_argument("--out", metavar="FILE", help="with --passage: surface file to write")
     parser.add_argument("--sections", type=int, default=None, metavar="N",
@@ -72,16 +74,23 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _export_passage(args) -> int:
-    from flow2d.stl_case import export_passage_surface
+    from flow2d.stl_case import export_passage_surface, export_profile_surface
+    from flow2d.valve import VALVE_NAME, valve_profile
     from lumped import load_buffer
 
-    if args.passage not in PASSAGE_NAMES:
-        raise CaseError(f"--passage must be one of {', '.join(PASSAGE_NAMES)}, "
+    if args.passage not in PASSAGE_NAMES + (VALVE_NAME,):
+        raise CaseError(f"--passage must be one of {', '.join(PASSAGE_NAMES + (VALVE_NAME,))}, "
                         f"got {args.passage!r}")
     if not args.out:
         raise CaseError("--passage needs --out FILE (.stl, .glb, ...)")
-    volume = export_passage_surface(load_buffer(args.params), args.passage, args.out,
-                                    args.sections)
+    buffer = load_buffer(args.params)
+    if args.passage == VALVE_NAME:
+        from validation.valve_cfd import valve_geometry
+        geometry = valve_geometry(buffer, buffer.annulus.chamber_small_diameter_m,
+                                  buffer.annulus.initial_length_m)
+        volume = export_profile_surface(valve_profile(geometry), args.out, args.sections)
+    else:
+        volume = export_passage_surface(buffer, args.passage, args.out, args.sections)
     out = {"passage": args.passage, "path": args.out, "volume_m3": volume}
     print(json.dumps(out) if args.json else f"wrote {args.out} ({args.passage}, "
           f"solid of revolution {volume:.6e} m^3)")
