@@ -33,7 +33,8 @@ from lumped.reported import load_reported
 
 from validation.checks import make_check
 from validation.inertance_fit import InertialLumped, inertial_lumped
-from validation.passage_transient import TransientTrace, hole_transient
+from validation.passage_transient import (TRANSIENT_START_REYNOLDS, TransientTrace,
+                                         hole_transient)
 from validation.passage_cfd import (InstantResult, InstantState, inertial_pressure_Pa,
                                     solve_instant, unique_times)
 from validation.report_context import PROJECT_ROOT
@@ -162,7 +163,6 @@ def group_inertial_dp(states: dict[str, InstantState], names, rho: float) -> flo
         s.geometry.flow_area_m2, s.geometry.length_m, rho, s.geometry.count) for s in carrying))
 
 
-TRANSIENT_START_REYNOLDS = 200.0   # the march starts where the hole's Re falls to this
 TRANSIENT_STEPS = 12
 QUICK_TRANSIENT_CELLS = 6
 TRANSIENT_END_AFTER_S = 1.0e-4
@@ -401,8 +401,10 @@ def _valve_parts(r: Cfd54Result, ctx) -> tuple[tuple, tuple, tuple, tuple]:
                "CFD, lumped model, and two parallel R-I branches"),)
     tables = (Table("valve_transient", "One-piece damping valve through maximum compression "
                     "(CFD against the lumped model)", frame),)
+    area = ctx.buffer.cylinders.effective_area_m2
+    inertance = r.inertial.added_mass_kg / area**2 if r.inertial is not None else None
     checks = valve_checks(r.valve, r.inertial, r.paper_Pa, PAPER_SOURCE, r.landing.history,
-                          mu, rho)
+                          mu, rho, inertance)
     return figures, tables, checks, (valve_paragraph(r.valve, r.inertial),)
 
 

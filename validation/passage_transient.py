@@ -22,6 +22,10 @@ from flow2d.solver import BDF2, solve_transient
 
 from validation.passage_cfd import unique_times
 
+# Transients start from a steady state where the fastest hole's lumped Re has fallen to this
+# (within the steady laminar solve's reach, flow2d.passages.MAX_CFD_REYNOLDS).
+TRANSIENT_START_REYNOLDS = 200.0
+
 
 @dataclass(frozen=True)
 class TransientTrace:

@@ -38,11 +38,10 @@ from lumped.passages import (annulus_conductance_kernel, annulus_energy_factor,
                              hagen_poiseuille_kernel)
 
 from validation.passage_cfd import unique_times
-from validation.passage_transient import inlet_velocity
+from validation.passage_transient import TRANSIENT_START_REYNOLDS, inlet_velocity
 
 # Developed Poiseuille profile in a round hole: kinetic energy 4/3 of the plug flow's.
 ROUND_HOLE_ENERGY_FACTOR = 4.0 / 3.0
-TRANSIENT_START_REYNOLDS = 200.0
 TRANSIENT_STEPS = 12
 QUICK_CELLS_ACROSS = 5
 QUICK_STEPS = 6

@@ -1,16 +1,22 @@
 """The one-piece damping valve in the cfd54 section: its checks, its table, its figures.
 
-References the valve's transient is held against (none of them is the valve's own output):
+What the valve's transient is held against:
 
 * the lumped model with the fitted oil inertance (validation.inertance_fit), at its maximum
-  compression: the gating 1 % check of issue 4, acceptance 3, and the paper's 54 MPa (3 %);
+  compression: the gating 1 % check of issue 4, acceptance 3, and the paper's 54 MPa (3 %).
+  P2 = P1 + (the CFD's part), and P1 is the lumped gas pressure itself, so these two mainly
+  test the stroke; the CFD's own part, P2 - P1, is compared with the lumped inertance law at
+  the same instant in the finding ``cfd54.valve_dynamic_part``;
 * continuity: each cut through the valve (the bottom plate, the spool) carries the inlet flow;
-* the plug-flow and developed-flow inertances of the valve's own passages at t_max, where the
-  flow is zero and the whole pressure drop is inertial (Womersley's low-frequency limit is the
-  developed one, a suddenly started flow the plug one);
+* at t_max, where the flow is zero and the whole drop is inertial: the plate's drop between
+  the fast-change limit (plug-flow inertances in parallel: a deceleration that starts from a
+  steady profile acts first on a uniform core) and the slow-change limit of two parallel R-I
+  branches with developed-flow inertances, (R_2^2 I_1 + R_1^2 I_2) / (R_1 + R_2)^2; the
+  entrance and exit added mass is in neither bound;
 * two parallel branches with resistance R_k and inertance I_k (the spool holes and the annular
-  gap, Hagen-Poiseuille and the exact annulus law with their developed-flow inertances) driven
-  by the same inlet flow: how they share the deceleration.
+  gap: Hagen-Poiseuille and the exact annulus law with their developed-flow inertances) driven
+  by the same inlet flow, started from the CFD's own split at its steady start: how they share
+  the deceleration (by 1/I on this time scale, not by eq. 10's 1/R).
 """
 from __future__ import annotations
 
@@ -31,27 +37,49 @@ from validation.valve_cfd import ROUND_HOLE_ENERGY_FACTOR, ValveTrace
 AGREEMENT_TOLERANCE = 0.01
 PAPER_TOLERANCE = 0.03
 CONTINUITY_TOLERANCE = 1e-6
-CIRCUIT_TOLERANCE = 0.10
+CIRCUIT_TOLERANCE = 0.03
+DYNAMIC_PART_TOLERANCE = 0.10
 
 
 def _slot_area_m2(r_i: float, r_o: float) -> float:
     return math.pi * (r_o * r_o - r_i * r_i)
 
 
-def plate_inertance_bounds(trace: ValveTrace, rho: float) -> tuple[float, float]:
-    """(plug, developed) inertance of the bottom plate's passages in parallel (flow hole on the
-    axis, the damping-hole slot), Pa s^2 m^-3, as the valve's mesh holds them."""
+def slow_change_inertance(r1: float, i1: float, r2: float, i2: float) -> float:
+    """Inertance of two parallel R-I branches for changes slow against I/R (Pa s^2 m^-3):
+    dP = R_eq Q + I_eff dQ/dt with I_eff = (R_2^2 I_1 + R_1^2 I_2) / (R_1 + R_2)^2."""
+    return (r2 * r2 * i1 + r1 * r1 * i2) / (r1 + r2) ** 2
+
+
+def plate_inertance_bounds(trace: ValveTrace, viscosity_Pa_s: float, rho: float
+                           ) -> tuple[float, float]:
+    """(fast, slow) limits of the inertance of the bottom plate's two passages (flow hole on the
+    axis, damping-hole slot) as the valve's mesh holds them, Pa s^2 m^-3: plug-flow
+    inertances in parallel, and :func:`slow_change_inertance` of the developed-flow ones."""
     g = trace.geometry
     a_hole = math.pi * g.flow_hole_radius_m ** 2
     ring = g.inner_ring
     a_slot = _slot_area_m2(ring.inner_radius_m, ring.outer_radius_m)
     c_slot = annulus_energy_factor(ring.inner_radius_m, ring.outer_radius_m)
     length = g.plate_length_m
+    fast = 1.0 / (1.0 / passage_inertance_kernel(a_hole, length, rho)
+                  + 1.0 / passage_inertance_kernel(a_slot, length, rho))
+    r_hole = hagen_poiseuille_kernel(2.0 * g.flow_hole_radius_m, length, viscosity_Pa_s)
+    r_slot = 1.0 / annulus_conductance_kernel(ring.inner_radius_m, ring.outer_radius_m, length,
+                                              viscosity_Pa_s)
+    slow = slow_change_inertance(
+        r_hole, passage_inertance_kernel(a_hole, length, rho, 1, ROUND_HOLE_ENERGY_FACTOR),
+        r_slot, passage_inertance_kernel(a_slot, length, rho, 1, c_slot))
+    return fast, slow
 
-    def parallel(c_hole, c_ring):
-        return 1.0 / (1.0 / passage_inertance_kernel(a_hole, length, rho, 1, c_hole)
-                      + 1.0 / passage_inertance_kernel(a_slot, length, rho, 1, c_ring))
-    return parallel(1.0, 1.0), parallel(ROUND_HOLE_ENERGY_FACTOR, c_slot)
+
+def slot_plug_inertance_ratio(ring, length_m: float, rho: float) -> float:
+    """Plug-flow inertance of a ring's slot over its n holes' (the slot matches their
+    developed-flow inertance, so at short times it carries this much more inertia)."""
+    holes = passage_inertance_kernel(math.pi * ring.hole_diameter_m ** 2 / 4.0, length_m, rho,
+                                     ring.count)
+    return passage_inertance_kernel(_slot_area_m2(ring.inner_radius_m, ring.outer_radius_m),
+                                    length_m, rho) / holes
 
 
 def spool_branches(trace: ValveTrace, viscosity_Pa_s: float, rho: float):
@@ -126,9 +154,13 @@ def valve_frame(trace: ValveTrace, landing, viscosity_Pa_s: float, rho: float) -
 
 
 def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str,
-                 history, viscosity_Pa_s: float, rho: float) -> tuple:
+                 history, viscosity_Pa_s: float, rho: float,
+                 lumped_inertance: float | None = None) -> tuple:
     """The valve's checks (see the module): P_2 at t_max against the inertial lumped model and
-    the paper (gating), continuity, the inertia bounds, and the R-I split (findings)."""
+    the paper (gating), continuity (gating), and the findings: the inertia band of the plate,
+    the R-I split, the CFD's dynamic part against the lumped inertance law
+    (``lumped_inertance``: the lumped model's I on the P_2 -> P_n group, Pa s^2 m^-6 per A^2,
+    i.e. Pa s^2 m^-3), and the P_n -> P_1 inertia the lumped model lacks."""
     p2 = trace.p_lower_Pa[-1]
     t_max = trace.time_s[-1]
     checks = [make_check(
@@ -157,18 +189,20 @@ def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str
         note="through the bottom plate (flow hole + damping-hole slot) and through the spool "
              "(spool-hole slot + annular gap) at every instant"))
     rate = float(np.gradient(q_in, np.array(trace.time_s))[-1])
-    plug, developed = plate_inertance_bounds(trace, rho)
+    fast, slow = plate_inertance_bounds(trace, viscosity_Pa_s, rho)
     dp_plate = trace.p_lower_Pa[-1] - trace.p_inner_Pa[-1]
-    c_eff = dp_plate / (plug * rate)
-    c_dev = developed / plug
+    c_eff = dp_plate / (fast * rate)
+    c_slow = slow / fast
     checks.append(make_check(
-        "cfd54.valve_plate_inertia", "bottom plate's inertial dP at t_max over the plug-flow "
-        "estimate rho L/A dQ/dt (must lie between 1 and the developed profile's factor)",
-        c_eff, 0.5 * (1.0 + c_dev), "plug flow (1) and developed flow "
-        f"({c_dev:.4f}) inertance of the plate's passages", 0.5 * (c_dev - 1.0),
-        kind="absolute",
+        "cfd54.valve_plate_inertia", "bottom plate's inertial dP at t_max over the fast-change "
+        "(plug-flow) estimate rho L/A dQ/dt: between 1 and the slow-change limit",
+        c_eff, 0.5 * (1.0 + c_slow), "plug-flow inertances in parallel (1) and two parallel R-I "
+        f"branches with developed-flow inertances, slow changes ({c_slow:.4f})",
+        0.5 * (c_slow - 1.0), kind="absolute", gating=False,
         note=f"P2 - Pn = {dp_plate / 1e6:+.4f} MPa at zero flow, dQ/dt = {rate:.4g} m3/s2; "
-             f"plug {plug * rate / 1e6:+.4f} MPa, developed {developed * rate / 1e6:+.4f} MPa"))
+             f"fast {fast * rate / 1e6:+.4f} MPa, slow {slow * rate / 1e6:+.4f} MPa; the "
+             "entrance and exit added mass is in neither bound (non-gating: a plausibility "
+             "band, not a reference)"))
     circuit = circuit_spool_flow(trace, viscosity_Pa_s, rho)
     q_spool = flows["spool_holes"][-1]
     lumped_spool = float(lumped_columns(trace, history)["spool_holes"][-1])
@@ -181,7 +215,12 @@ def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str
              f"{flows['annulus'][-1]:+.3e} m3/s (CFD); the quasi-steady lumped split gives "
              f"{lumped_spool:+.3e} m3/s through the spool holes. The gap, of lower inertance, "
              "takes most of the deceleration and reverses: a sharing by 1/I on this 0.1 ms "
-             "scale, by 1/R (eq. 10) only on scales beyond I/R"))
+             "scale, by 1/R (eq. 10) only on scales beyond I/R. The branches start from the "
+             "CFD's own split at its steady start (the slot's jet feeds the spool holes), so "
+             "this tests the sharing of the deceleration, not the start"))
+    if inertial is not None and lumped_inertance is not None:
+        checks.append(_dynamic_part_check(trace, inertial, lumped_inertance, rate, dp_plate,
+                                          rho))
     dp_down = trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1]
     checks.append(make_check(
         "cfd54.valve_downstream_inertia", "one-piece valve CFD P_n - P_1 at t_max (the lumped "
@@ -191,6 +230,30 @@ def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str
         note=f"{dp_down / 1e6:+.4f} MPa ({100 * dp_down / trace.p_upper_Pa[-1]:+.2f} % of P_1): "
              "the part of the oil's inertia the lumped model leaves out"))
     return tuple(checks)
+
+
+def _dynamic_part_check(trace, inertial, lumped_inertance, rate, dp_plate, rho):
+    """The CFD's own part of p_lower, P2 - P1 at t_max, against the lumped inertance law
+    I dQ/dt at the same instant of the driving landing (non-gating finding)."""
+    g = trace.geometry
+    part = trace.p_lower_Pa[-1] - trace.p_upper_Pa[-1]
+    lumped_dp = lumped_inertance * rate
+    ratio = slot_plug_inertance_ratio(g.inner_ring, g.plate_length_m, rho)
+    return make_check(
+        "cfd54.valve_dynamic_part", "one-piece valve CFD P2 - P1 at t_max (the part of p_lower "
+        "that the CFD computes) vs the lumped inertance law I dQ/dt at the same instant", part,
+        lumped_dp, "lumped model with the oil inertance (I of the P2 -> Pn group, factors "
+        f"{', '.join(f'{n} {c:.4f}' for n, c in inertial.factors)})", DYNAMIC_PART_TOLERANCE,
+        unit="Pa", gating=False,
+        note=f"CFD {part / 1e6:+.4f} MPa = plate {dp_plate / 1e6:+.4f} + spool group "
+             f"{(trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1]) / 1e6:+.4f} MPa; lumped "
+             f"{lumped_dp / 1e6:+.4f} MPa on the plate only. The lumped model has no "
+             "inertance on the P_n -> P_1 group; the damping-hole slot matches the holes' "
+             f"developed-flow inertance, so its plug-flow inertance is {ratio:.3f} times "
+             "theirs, and on this 0.12 ms march the response is close to plug flow; the "
+             "entrance and exit added mass adds to the CFD side. The 1 % check on p_lower "
+             f"tolerates +-{AGREEMENT_TOLERANCE * inertial.p_lower_Pa / 1e6:.2f} MPa, about "
+             f"{100 * AGREEMENT_TOLERANCE * inertial.p_lower_Pa / abs(part):.0f} % of this part")
 
 
 def valve_paragraph(trace: ValveTrace, inertial) -> str:
@@ -217,7 +280,16 @@ def valve_paragraph(trace: ValveTrace, inertial) -> str:
         f"to maximum compression ({trace.cells} cells, {len(trace.time_s) - 1} steps, "
         f"{trace.wall_s:.0f} s), it gives p_lower = {p2 / 1e6:.3f} MPa there{against} and "
         f"P_n - P_1 = {(trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1]) / 1e6:+.3f} MPa, the "
-        "inertia of the spool group that the lumped model lacks. At its steady start the jet "
+        "inertia of the spool group that the lumped model lacks. Since P2 = P1 + the CFD's "
+        "part and P1 is the lumped gas pressure, the 1 % check mainly tests the stroke; the "
+        "CFD's part itself is set against the lumped inertance law in cfd54.valve_dynamic_part. "
+        "The march starts from a steady state and so discards the deceleration before it: "
+        "the one-dimensional unsteady estimate of benchmarks/valve_start_bias.py puts the drop "
+        "at t_max 0.19-0.30 MPa larger after 1-5 ms of prior deceleration (0.09-0.10 MPa on "
+        "the plate, which the damping-hole transient that calibrated the lumped inertance "
+        "shares; 0.09-0.20 MPa on the spool group, which the lumped model lacks), i.e. "
+        "p_lower 0.8-1.0 % below the inertial lumped model instead of 0.66 %. At its steady "
+        "start the jet "
         "of the damping-hole slot feeds the coaxial spool-hole slot 10 mm above it, so the "
         "annular gap carries less than eq. 10's share; the coaxial rings are the "
         "axisymmetric domain's, not the buffer's, whose holes need not line up.")

@@ -17,7 +17,8 @@ from lumped.passages import (annulus_conductance, annulus_energy_factor,
                              hagen_poiseuille_resistance)
 from validation.cfd54 import calibration_for, implied_buffer, quasi_steady
 from validation.valve_cfd import (ring_equivalent, valve_geometry, valve_transient)
-from validation.valve_report import (circuit_spool_flow, plate_inertance_bounds, valve_checks)
+from validation.valve_report import (circuit_spool_flow, plate_inertance_bounds,
+                                     slow_change_inertance, valve_checks)
 
 MU, RHO = 0.031, 890.0
 
@@ -117,33 +118,53 @@ def test_transient_conserves_the_inlet_flow_through_each_cut(trace_and_landing):
     assert abs(q_in[-1]) < 1e-3 * scale  # the march ends at maximum compression (zero flow)
 
 
-def test_inertial_pressure_at_zero_flow_lies_between_plug_and_developed_flow(trace_and_landing):
+def test_inertial_pressure_at_zero_flow_lies_between_the_fast_and_slow_limits(trace_and_landing):
+    """A deceleration that starts from a steady profile acts first on a uniform core (plug
+    flow, the fast-change limit) and tends to the developed profiles' slow-change limit of
+    two parallel R-I branches; the march lasts 0.12 ms of the a^2/nu ~ 15 ms it would need,
+    so the drop at zero flow lies strictly between (the mesh study: factor 1.14, 1.18 and
+    ~1.19 extrapolated against 1.219; entrance and exit added mass is in neither bound)."""
     trace, _ = trace_and_landing
-    plug, developed = plate_inertance_bounds(trace, RHO)
+    fast, slow = plate_inertance_bounds(trace, MU, RHO)
     rate = np.gradient(np.array(trace.flow_in_m3_s), np.array(trace.time_s))[-1]
     assert rate < 0  # the oil decelerates with the stroke
     dp = trace.p_lower_Pa[-1] - trace.p_inner_Pa[-1]
-    assert plug * rate > dp > developed * rate  # both negative: |plug| < |dp| < |developed|
+    assert fast * rate > dp > slow * rate  # both negative: |fast| < |dp| < |slow|
+
+
+def test_slow_change_inertance_of_parallel_branches():
+    """Equal resistances share a slow change equally: I_eff = (I1 + I2) / 4; a branch of
+    vanishing resistance takes the whole change and leaves the other's inertance."""
+    assert slow_change_inertance(2.0, 3.0, 2.0, 5.0) == pytest.approx(2.0)
+    assert slow_change_inertance(1e-12, 3.0, 1.0, 5.0) == pytest.approx(3.0)
 
 
 def test_spool_branches_share_the_deceleration_like_two_r_i_branches(trace_and_landing):
-    trace, _ = trace_and_landing
+    """From the CFD's own split at its steady start, two parallel R-I branches (the spool holes'
+    Hagen-Poiseuille law, the gap's exact law, developed inertances) predict the spool-hole
+    flow through the march within 3 %; eq. 10's quasi-steady 1/R split is far off."""
+    trace, landing = trace_and_landing
     circuit = circuit_spool_flow(trace, MU, RHO)
     cfd = np.array(trace.branch_flows_m3_s["spool_holes"])
-    scale = np.max(np.abs(cfd))
-    assert np.max(np.abs(cfd - circuit)) < 0.05 * scale
+    assert np.max(np.abs(cfd[1:] / circuit[1:] - 1.0)) < 0.03
     # the annular gap (lower inertance) reverses while the spool holes keep flowing
     assert trace.branch_flows_m3_s["annulus"][-1] < 0 < trace.branch_flows_m3_s["spool_holes"][-1]
+    assert cfd[-1] > 3.0 * np.interp(trace.time_s[-1], landing.history["time_s"],
+                                     landing.history["q_spool_holes_m3_s"])
 
 
-def test_valve_p_lower_is_the_papers_54_MPa_within_3_percent(trace_and_landing):
+def test_report_checks_of_the_valve_gate_as_designed(trace_and_landing):
     trace, landing = trace_and_landing
     checks = {c.name: c for c in valve_checks(trace, None, 54e6, "paper", landing.history,
                                               MU, RHO)}
-    assert checks["cfd54.valve_cfd_vs_paper"].passed
+    assert checks["cfd54.valve_cfd_vs_paper"].gating and checks["cfd54.valve_continuity"].gating
     assert checks["cfd54.valve_continuity"].passed
-    assert checks["cfd54.valve_plate_inertia"].passed
-    assert not checks["cfd54.valve_spool_split"].gating
+    for finding in ("cfd54.valve_plate_inertia", "cfd54.valve_spool_split",
+                    "cfd54.valve_downstream_inertia"):
+        assert not checks[finding].gating
+    # P2 - P1 is the CFD's own part: negative (deceleration), of the size of the inertia
+    part = trace.p_lower_Pa[-1] - trace.p_upper_Pa[-1]
+    assert -3e6 < part < -1e6
 
 
 def test_moving_spool_and_late_start_are_refused(trace_and_landing):
