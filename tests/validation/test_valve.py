@@ -202,3 +202,16 @@ def test_valve_revolves_into_a_watertight_surface_with_the_fluid_volume(tmp_path
                            "damping_valve", "--out", str(out)], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert trimesh.load(out).is_watertight
+
+
+@pytest.mark.parametrize("args, names", [
+    (["--time", "0.133"], "--transient --window"),
+    (["--window", "0.12", "0.133", "--transient"], "spool moves"),
+    (["--window", "0.1329", "0.14", "--transient"], "one-way valve opens"),
+    (["--window", "0.1315", "0.133", "--transient"], "the steady laminar solve's reach"),
+])
+def test_cli_bad_windows_are_one_line_naming_the_option(args, names, capsys, tmp_path):
+    from validation.cli import main
+    assert main(["cfd", "--passage", "damping_valve", "--out", str(tmp_path / "o"), *args]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and names in err[0] and not (tmp_path / "o").exists()
