@@ -41,7 +41,7 @@ from validation.report_context import PROJECT_ROOT
 from validation.report_model import Figure, Section, Table
 from validation.valve_cfd import QUICK_CELLS_ACROSS as VALVE_QUICK_CELLS_ACROSS
 from validation.valve_cfd import QUICK_STEPS as VALVE_QUICK_STEPS
-from validation.valve_cfd import ValveTrace, valve_transient
+from validation.valve_cfd import ValveTrace, early_valve_transient, valve_transient
 
 DEFAULT_CALIBRATION = PROJECT_ROOT / "data" / "calibration.toml"
 AGREEMENT_TOLERANCE = 0.01
@@ -73,6 +73,7 @@ class Cfd54Result:
     inertial: InertialLumped | None = None
     valve: ValveTrace | None = field(default=None, repr=False)
     valve_error: str = ""
+    valve_early: ValveTrace | None = field(default=None, repr=False)
 
     @property
     def transient_estimate_p_lower_Pa(self) -> float:
@@ -198,13 +199,15 @@ def inner_group_transient(buffer, landing, states, cells_per_radius: int | None)
 def compute_cfd54(buffer, calibration_path: Path | None = None, refine: int = 0,
                   transient_cells_per_radius: int | None = None,
                   transient: bool = True, valve_cells_across: int | None = None,
-                  valve_steps: int | None = None) -> Cfd54Result:
+                  valve_steps: int | None = None, valve_early_start: bool = False
+                  ) -> Cfd54Result:
     """The 54 MPa comparison at the calibrated landing's maximum compression (see module).
 
     With ``transient``, also the damping-hole transient, the inertial lumped landing and the
     one-piece valve's transient (``valve_cells_across`` cells across its annular gap, default
     flow2d.valve.DEFAULT_CELLS_ACROSS; ``valve_steps`` BDF2 steps, default
-    validation.valve_cfd.TRANSIENT_STEPS)."""
+    validation.valve_cfd.TRANSIENT_STEPS); with ``valve_early_start`` also the valve started
+    from the Stokes field at the laminar limit (validation.valve_cfd.early_valve_transient)."""
     calibration, raw, label = calibration_for(calibration_path)
     calibration = quasi_steady(calibration)
     landing = lumped.simulate(buffer, calibration=calibration)
@@ -225,11 +228,13 @@ def compute_cfd54(buffer, calibration_path: Path | None = None, refine: int = 0,
                 if transient else None)
     valve_options = {k: v for k, v in (("cells_across", valve_cells_across),
                                        ("steps", valve_steps)) if v is not None}
-    valve, valve_error = None, ""
+    valve, valve_error, valve_early = None, "", None
     if transient:
         try:
             valve = valve_transient(geometry_buffer, landing, keep_solutions=True,
                                     **valve_options)
+            if valve_early_start:
+                valve_early = early_valve_transient(geometry_buffer, landing)
         except CaseError as error:
             valve_error = str(error)
     return Cfd54Result(
@@ -238,7 +243,7 @@ def compute_cfd54(buffer, calibration_path: Path | None = None, refine: int = 0,
         group_inertial_dp(states, DOWNSTREAM_GROUP, rho), tuple(results.values()), label, paper,
         _p_lower_at_stroke_max(buffer, None),
         _p_lower_at_stroke_max(buffer, raw_factor_calibration(raw)) if raw else math.nan,
-        trace, transient_dp, landing, inertial, valve, valve_error)
+        trace, transient_dp, landing, inertial, valve, valve_error, valve_early)
 
 
 def _p_lower_at_stroke_max(buffer, calibration) -> float:
@@ -349,7 +354,8 @@ def cfd54_section(ctx) -> Section:
     result = compute_cfd54(ctx.buffer, path, refine=0 if ctx.quick else 1,
                            transient_cells_per_radius=QUICK_TRANSIENT_CELLS if ctx.quick else None,
                            valve_cells_across=VALVE_QUICK_CELLS_ACROSS if ctx.quick else None,
-                           valve_steps=VALVE_QUICK_STEPS if ctx.quick else None)
+                           valve_steps=VALVE_QUICK_STEPS if ctx.quick else None,
+                           valve_early_start=not ctx.quick)
     _, raw, _ = calibration_for(path)
     landing = result.landing
     rows = calibration_rows(implied_buffer(ctx.buffer, raw), raw,
@@ -404,7 +410,7 @@ def _valve_parts(r: Cfd54Result, ctx) -> tuple[tuple, tuple, tuple, tuple]:
     area = ctx.buffer.cylinders.effective_area_m2
     inertance = r.inertial.added_mass_kg / area**2 if r.inertial is not None else None
     checks = valve_checks(r.valve, r.inertial, r.paper_Pa, PAPER_SOURCE, r.landing.history,
-                          mu, rho, inertance)
+                          mu, rho, inertance, r.valve_early)
     return figures, tables, checks, (valve_paragraph(r.valve, r.inertial),)
 
 

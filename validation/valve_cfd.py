@@ -36,6 +36,7 @@ from flow2d.valve import (BRANCHES, DEFAULT_CELLS_ACROSS, Ring, ValveGeometry,
                           branch_flows_m3_s, valve_case)
 from lumped.passages import (annulus_conductance_kernel, annulus_energy_factor,
                              hagen_poiseuille_kernel)
+from lumped.reynolds import LAMINAR_LIMIT_HOLE
 
 from validation.passage_cfd import unique_times
 from validation.passage_transient import TRANSIENT_START_REYNOLDS, inlet_velocity
@@ -50,6 +51,11 @@ START_PASSAGES = ("inner_holes", "flow_hole", "spool_holes")
 SEATED_TOLERANCE_M = 1e-9
 # Times a stalled continuation step may be split at its geometric mean.
 CONTINUATION_SPLITS = 6
+STEADY_START, STOKES_START = "steady", "stokes"
+START_KINDS = (STEADY_START, STOKES_START)
+STOKES_FRACTION = 1e-6
+# The early (Stokes) start of the report: at the laminar limit, steps of about this length.
+EARLY_START_STEP_S = 5e-6
 
 
 def ring_equivalent(diameter_m: float, count: int) -> Ring:
@@ -218,6 +224,17 @@ def steady_start(case, flow_rate_m3_s: float, reynolds: float):
     return solution
 
 
+def stokes_start(case, flow_rate_m3_s: float):
+    """The creeping-flow field scaled to ``flow_rate_m3_s``: solved at 1e-6 of it (Re ~ 1e-4,
+    where the convective terms are negligible) and multiplied (Stokes flow is linear in Q)."""
+    small = STOKES_FRACTION * flow_rate_m3_s
+    solution = solve_steady(_with_inlet_flow(case.problem, small), STEADY_SETTINGS)
+    k = flow_rate_m3_s / small
+    return dataclasses.replace(solution, uz_faces_m_s=solution.uz_faces_m_s * k,
+                               ur_faces_m_s=solution.ur_faces_m_s * k,
+                               p_cells_Pa=solution.p_cells_Pa * k, state=solution.state * k)
+
+
 def _with_inlet_flow(problem, flow_rate_m3_s: float):
     conditions = dict(problem.conditions)
     conditions["inlet"] = dataclasses.replace(conditions["inlet"],
@@ -227,8 +244,9 @@ def _with_inlet_flow(problem, flow_rate_m3_s: float):
 
 def valve_transient(buffer, landing, t_start_s: float | None = None,
                     steps: int = TRANSIENT_STEPS, cells_across: int = DEFAULT_CELLS_ACROSS,
-                    keep_solutions: bool = False, t_end_s: float | None = None) -> ValveTrace:
-    """March the one-piece valve from its steady state at t_start to t_end (default t_max).
+                    keep_solutions: bool = False, t_end_s: float | None = None,
+                    start: str = STEADY_START) -> ValveTrace:
+    """March the one-piece valve from its state at t_start to t_end (default t_max).
 
     Parameters
     ----------
@@ -244,12 +262,19 @@ def valve_transient(buffer, landing, t_start_s: float | None = None,
         Cells across the annular gap (the narrowest run), >= 2.
     t_end_s : float, optional
         End of the march, s, at most t_max (after it the one-way valve opens); default t_max.
+    start : str
+        ``"steady"``: the steady solution at t_start (Re at most the steady solve's reach,
+        flow2d.passages.MAX_CFD_REYNOLDS). ``"stokes"``: the creeping-flow (Stokes) field
+        scaled to the flow at t_start, for an earlier start (Re up to the laminar limit,
+        lumped.reynolds.LAMINAR_LIMIT_HOLE): its developed profiles in the passages carry the
+        oil's inertia, its chamber flow (no jets) relaxes during the march; take steps of a
+        few microseconds (Newton from it converges at Re ~ 1000 only for small steps).
 
     Raises
     ------
     CaseError
-        A start outside (0, t_end), an end after t_max, a moving spool, or Re at the start
-        above the steady laminar solve's reach (flow2d.passages.MAX_CFD_REYNOLDS).
+        A start outside (0, t_end), an end after t_max, a moving spool, an unknown start, or
+        Re at the start above the reach of the start chosen.
     """
     t_max = float(landing.events["max_stroke"][0])
     history = landing.history
@@ -270,17 +295,24 @@ def valve_transient(buffer, landing, t_start_s: float | None = None,
     at_start = unique_times(history)
     re0 = max(float(np.interp(t0, at_start["time_s"], at_start[f"re_{n}"]))
               for n in START_PASSAGES)
-    if re0 > MAX_CFD_REYNOLDS:
+    if start not in START_KINDS:
+        raise CaseError(f"damping valve: start must be one of {', '.join(START_KINDS)}, "
+                        f"got {start!r}")
+    if start == STEADY_START and re0 > MAX_CFD_REYNOLDS:
         raise CaseError(f"damping valve: at the start {t0:g} s the lumped holes run at Re = "
                         f"{re0:.4g}, above {MAX_CFD_REYNOLDS:g}, the steady laminar solve's "
                         f"reach; start at {start_time_s(history, t_max):.6f} s or later")
+    if re0 > LAMINAR_LIMIT_HOLE:
+        raise CaseError(f"damping valve: at the start {t0:g} s the lumped holes run at Re = "
+                        f"{re0:.4g}, above {LAMINAR_LIMIT_HOLE:g}: not laminar; start at "
+                        f"{start_time_s(history, t_max, LAMINAR_LIMIT_HOLE):.6f} s or later")
     bore = _history_function(history, "annulus_bore_diameter_m")(t1)
     length = _history_function(history, "annulus_length_m")(t1)
     geometry = valve_geometry(buffer, bore, length)
     mu, rho = buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3
     q0 = flow(t0)
     case = valve_case(geometry, q0, mu, rho, cells_across)
-    start = steady_start(case, q0, re0)
+    initial = steady_start(case, q0, re0) if start == STEADY_START else stokes_start(case, q0)
     planes = case.planes_z_m
     conditions = dict(case.problem.conditions)
     conditions["inlet"] = inlet_velocity(case.problem.mesh, flow, t0)
@@ -296,10 +328,10 @@ def valve_transient(buffer, landing, t_start_s: float | None = None,
                      plane_reynolds(solution, planes["plate_mid"])))
         if keep_solutions:
             kept.append(solution)
-    record(start, t0)
+    record(initial, t0)
     dt = (t1 - t0) / int(steps)
     try:
-        solve_transient(problem, dt, int(steps), BDF2, initial=start,
+        solve_transient(problem, dt, int(steps), BDF2, initial=initial,
                         callback=lambda s: record(s, t0 + s.time_s))
     except SolverError as error:
         raise CaseError(f"damping valve: the time step after t = {rows[-1][0]:.6f} s did not "
@@ -310,3 +342,14 @@ def valve_transient(buffer, landing, t_start_s: float | None = None,
                       tuple(columns[4]), branches, tuple(columns[6]), geometry,
                       case.problem.mesh.cell_count, dt, time.perf_counter() - started,
                       tuple(kept))
+
+
+def early_valve_transient(buffer, landing, cells_across: int = QUICK_CELLS_ACROSS,
+                          step_s: float = EARLY_START_STEP_S) -> ValveTrace:
+    """The valve marched from the Stokes field at the laminar limit (the last instant before
+    t_max where a hole's lumped Re exceeds lumped.reynolds.LAMINAR_LIMIT_HOLE) to t_max, in
+    steps of about ``step_s``: the oil's deceleration before the steady start's t0 included."""
+    t_max = float(landing.events["max_stroke"][0])
+    t0 = start_time_s(landing.history, t_max, LAMINAR_LIMIT_HOLE)
+    steps = max(2, math.ceil((t_max - t0) / step_s))
+    return valve_transient(buffer, landing, t0, steps, cells_across, start=STOKES_START)

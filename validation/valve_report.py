@@ -29,6 +29,7 @@ from scipy.integrate import solve_ivp
 from flow2d.valve import ring_pitch_gap_m
 from lumped.passages import (annulus_conductance_kernel, annulus_energy_factor,
                              hagen_poiseuille_kernel, passage_inertance_kernel)
+from lumped.reynolds import LAMINAR_LIMIT_HOLE
 
 from validation.checks import make_check
 from validation.passage_cfd import unique_times
@@ -155,12 +156,15 @@ def valve_frame(trace: ValveTrace, landing, viscosity_Pa_s: float, rho: float) -
 
 def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str,
                  history, viscosity_Pa_s: float, rho: float,
-                 lumped_inertance: float | None = None) -> tuple:
+                 lumped_inertance: float | None = None, early: ValveTrace | None = None
+                 ) -> tuple:
     """The valve's checks (see the module): P_2 at t_max against the inertial lumped model and
     the paper (gating), continuity (gating), and the findings: the inertia band of the plate,
     the R-I split, the CFD's dynamic part against the lumped inertance law
     (``lumped_inertance``: the lumped model's I on the P_2 -> P_n group, Pa s^2 m^-6 per A^2,
-    i.e. Pa s^2 m^-3), and the P_n -> P_1 inertia the lumped model lacks."""
+    i.e. Pa s^2 m^-3), the P_n -> P_1 inertia the lumped model lacks, and (``early``) the
+    valve started from the Stokes field at the laminar limit against the inertial lumped
+    model."""
     p2 = trace.p_lower_Pa[-1]
     t_max = trace.time_s[-1]
     checks = [make_check(
@@ -221,6 +225,8 @@ def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str
     if inertial is not None and lumped_inertance is not None:
         checks.append(_dynamic_part_check(trace, inertial, lumped_inertance, rate, dp_plate,
                                           rho))
+    if early is not None and inertial is not None:
+        checks.append(_early_start_check(trace, early, inertial))
     dp_down = trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1]
     checks.append(make_check(
         "cfd54.valve_downstream_inertia", "one-piece valve CFD P_n - P_1 at t_max (the lumped "
@@ -230,6 +236,25 @@ def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str
         note=f"{dp_down / 1e6:+.4f} MPa ({100 * dp_down / trace.p_upper_Pa[-1]:+.2f} % of P_1): "
              "the part of the oil's inertia the lumped model leaves out"))
     return tuple(checks)
+
+
+def _early_start_check(trace, early, inertial):
+    """The valve started earlier, from the Stokes field at the laminar limit, against the
+    inertial lumped model (non-gating finding: the steady start's bias measured)."""
+    p2 = early.p_lower_Pa[-1]
+    return make_check(
+        "cfd54.valve_early_start_vs_inertial_lumped", "one-piece valve CFD p_lower at maximum "
+        "compression, started at the laminar limit, vs the lumped p_lower with the calibrated "
+        "oil inertance", p2, inertial.p_lower_Pa, "lumped model with the oil inertance "
+        "(validation.inertance_fit)", AGREEMENT_TOLERANCE, unit="Pa", gating=False,
+        note=f"started at t = {early.time_s[0]:.6f} s (lumped Re {LAMINAR_LIMIT_HOLE:g}) from the "
+             f"Stokes field, {len(early.time_s) - 1} steps of {1e6 * early.dt_s:.3g} us, "
+             f"{early.cells} cells: P2 - Pn = {(p2 - early.p_inner_Pa[-1]) / 1e6:+.4f} MPa, "
+             f"Pn - P1 = {(early.p_inner_Pa[-1] - early.p_upper_Pa[-1]) / 1e6:+.4f} MPa; "
+             f"{(p2 - trace.p_lower_Pa[-1]) / 1e6:+.4f} MPa from the steady start at "
+             f"t = {trace.time_s[0]:.6f} s (the gating check), which discards the deceleration "
+             "before it; the lumped inertance was calibrated on a steady-started hole "
+             "transient and has none on the P_n -> P_1 group")
 
 
 def _dynamic_part_check(trace, inertial, lumped_inertance, rate, dp_plate, rho):
@@ -288,8 +313,9 @@ def valve_paragraph(trace: ValveTrace, inertial) -> str:
         "at t_max 0.19-0.30 MPa larger after 1-5 ms of prior deceleration (0.09-0.10 MPa on "
         "the plate, which the damping-hole transient that calibrated the lumped inertance "
         "shares; 0.09-0.20 MPa on the spool group, which the lumped model lacks), i.e. "
-        "p_lower 0.8-1.0 % below the inertial lumped model instead of 0.66 %. At its steady "
-        "start the jet "
+        "p_lower 0.8-1.0 % below the inertial lumped model instead of 0.66 %; the march "
+        "started from the Stokes field at the laminar limit measures it (full report only: "
+        "cfd54.valve_early_start_vs_inertial_lumped). At its steady start the jet "
         "of the damping-hole slot feeds the coaxial spool-hole slot 10 mm above it, so the "
         "annular gap carries less than eq. 10's share; the coaxial rings are the "
         "axisymmetric domain's, not the buffer's, whose holes need not line up.")

@@ -215,3 +215,22 @@ def test_cli_bad_windows_are_one_line_naming_the_option(args, names, capsys, tmp
     assert main(["cfd", "--passage", "damping_valve", "--out", str(tmp_path / "o"), *args]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and names in err[0] and not (tmp_path / "o").exists()
+
+
+def test_an_earlier_start_carries_more_of_the_decelerating_oil(trace_and_landing):
+    """The steady start discards the deceleration before it: a march from the Stokes field
+    0.46 ms before t_max (lumped Re ~ 780, beyond the steady solve's reach) ends with a larger
+    inertial drop at t_max, by a fraction of a megapascal (benchmarks/valve_start_bias.py's
+    1-D estimate: 0.19-0.30 MPa for 1-5 ms of prior deceleration)."""
+    trace, landing = trace_and_landing
+    buffer = lumped.load_buffer()
+    _, raw, _ = calibration_for(None)
+    t_max = trace.time_s[-1]
+    early = valve_transient(implied_buffer(buffer, raw), landing, t_start_s=t_max - 4.6e-4,
+                            steps=46, cells_across=4, start="stokes")
+    assert early.flow_in_m3_s[0] > 3.0 * trace.flow_in_m3_s[0]
+    gain = trace.p_lower_Pa[-1] - early.p_lower_Pa[-1]
+    assert 0.02e6 < gain < 0.5e6
+    with pytest.raises(CaseError, match="not laminar"):
+        valve_transient(implied_buffer(buffer, raw), landing, t_start_s=0.1315,
+                        steps=10, cells_across=4, start="stokes")

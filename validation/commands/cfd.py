@@ -60,6 +60,10 @@ def register(subparsers) -> None:
     parser.add_argument("--steps", type=int, default=12, metavar="N",
                         help="time steps of --transient over the window (default 12; the annulus "
                              "chooses dt from its time scales)")
+    parser.add_argument("--start", choices=("steady", "stokes"), default="steady",
+                        help="--passage damping_valve: start from the steady solution at T0 "
+                             "(Re <= 300, default) or from the Stokes field scaled to the flow "
+                             "at T0 (Re up to 2000: an earlier start; take steps of ~5 us)")
     parser.add_argument("--v0", type=float, default=3.0, metavar="M_S")
     parser.add_argument("--params", type=Path, default=DEFAULT_BUFFER_PATH, metavar="FILE")
     parser.add_argument("--calibration", type=Path, default=None, metavar="FILE",
@@ -213,7 +217,7 @@ def _run_valve(args, buffer, landing) -> int:
     cells = QUICK_CELLS_ACROSS if args.quick else DEFAULT_CELLS_ACROSS
     try:
         trace = valve_transient(implied_buffer(buffer, raw), landing, t0, args.steps, cells,
-                                keep_solutions=True, t_end_s=t1)
+                                keep_solutions=True, t_end_s=t1, start=args.start)
     except CaseError as error:
         raise CaseError(f"--window: {error}") from None
     mu, rho = buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3
