@@ -5,7 +5,8 @@ Run:  .venv/bin/python benchmarks/valve_mesh_study.py [--cells 4 7 12] [--steps 
 
 Each mesh runs the report's transient (calibrated quasi-steady landing, the calibration's
 implied d_5, start where the holes' lumped Re falls to 200, BDF2 to t_max) with
-``cells_across`` cells across the annular gap; h = (fluid area / N)^(1/2). Prints P2, P_n - P_1
+``cells_across`` cells across the annular gap; h = N^(-1/2) (the same domain on every
+mesh, so only the ratios of h matter). Prints P2, P_n - P_1
 and the spool-hole flow at t_max per mesh, then the GCI of P2 and of the plate's inertial
 drop P2 - P_n. Not a test (minutes).
 """
@@ -14,19 +15,10 @@ from __future__ import annotations
 import argparse
 import time
 
-import numpy as np
-
 import lumped
 from validation.cfd54 import calibration_for, implied_buffer, quasi_steady
-from validation.gci import grid_convergence_index
+from validation.gci import cell_size_m, grid_convergence_index
 from validation.valve_cfd import TRANSIENT_STEPS, valve_transient
-
-
-def _fluid_area_m2(trace) -> float:
-    """Meridional fluid area of the first kept solution's mesh, m^2."""
-    m = trace.solutions[0].mesh
-    dz, dr = np.diff(m.z_nodes_m), np.diff(m.r_nodes_m)
-    return float(np.sum(np.outer(dz, dr)[m.active]))
 
 
 def main() -> None:
@@ -43,13 +35,12 @@ def main() -> None:
     rows = []
     for cells in args.cells:
         start = time.perf_counter()
-        trace = valve_transient(geometry_buffer, landing, steps=args.steps, cells_across=cells,
-                                keep_solutions=True)
-        h = np.sqrt(_fluid_area_m2(trace) / trace.cells)
+        trace = valve_transient(geometry_buffer, landing, steps=args.steps, cells_across=cells)
+        h = cell_size_m(1.0, trace.cells)  # one domain on every mesh: only ratios of h matter
         rows.append((h, trace.p_lower_Pa[-1], trace.p_lower_Pa[-1] - trace.p_inner_Pa[-1],
                      trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1],
                      trace.branch_flows_m3_s["spool_holes"][-1]))
-        print(f"{cells:3d} cells across the gap: {trace.cells:6d} cells, h = {1e6 * h:.2f} um, "
+        print(f"{cells:3d} cells across the gap: {trace.cells:6d} cells, "
               f"P2 = {rows[-1][1] / 1e6:.4f} MPa, P2 - Pn = {rows[-1][2] / 1e6:+.4f} MPa, "
               f"Pn - P1 = {rows[-1][3] / 1e6:+.4f} MPa, q_spool_holes = {rows[-1][4]:+.4e} m3/s "
               f"({time.perf_counter() - start:.1f} s)", flush=True)

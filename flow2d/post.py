@@ -60,10 +60,15 @@ def _plane_faces(solution, i):
     return np.nonzero(kind != FaceKind.ABSENT)[0]
 
 
-def flow_rate_m3_s(solution: FlowSolution, z_m: float) -> float:
-    """Volume flow rate in +z through the plane nearest z_m, 2 pi sum(u_z A_z), m^3/s."""
+def flow_rate_m3_s(solution: FlowSolution, z_m: float, r_range_m: tuple | None = None) -> float:
+    """Volume flow rate in +z through the plane nearest z_m, 2 pi sum(u_z A_z), m^3/s;
+    with ``r_range_m = (r0, r1)`` only through the faces whose centre lies in r0 < r < r1
+    (one of several passages cut by the plane)."""
     i = plane_index(solution, z_m)
     j = _plane_faces(solution, i)
+    if r_range_m is not None:
+        rc = solution.mesh.rc_m[j]
+        j = j[(rc > r_range_m[0]) & (rc < r_range_m[1])]
     area = solution.mesh.zface_area_m2_per_rad[j]
     return float(2.0 * np.pi * np.sum(solution.uz_faces_m_s[i, j] * area))
 

@@ -13,6 +13,7 @@ import numpy as np
 
 from flow2d.errors import CaseError
 from flow2d.geometry import Profile
+from flow2d.outline import _signed_area
 
 DEFAULT_SECTIONS = 128
 
@@ -48,11 +49,6 @@ def profile_loops(profile: Profile) -> list[np.ndarray]:
         loops.append(_drop_collinear(np.array([(zs[i], rs[j]) for i, j in loop])))
     loops.sort(key=lambda pts: -_signed_area(pts))
     return loops
-
-
-def _signed_area(pts: np.ndarray) -> float:
-    z, r = pts[:, 0], pts[:, 1]
-    return 0.5 * float(np.sum(z * np.roll(r, -1) - np.roll(z, -1) * r))
 
 
 def profile_outline(profile: Profile) -> np.ndarray:

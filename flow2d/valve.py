@@ -36,14 +36,13 @@ import numpy as np
 from flow2d.cases import Case, require_positive
 from flow2d.errors import CaseError
 from flow2d.geometry import Block, Profile, Segment
+from flow2d.post import flow_rate_m3_s
 from flow2d.solver import FlowSolution
 from flow2d.stl_case import profile_case
 from flow2d.stl_profile import INLET, OUTLET
 
 VALVE_NAME = "damping_valve"
 DEFAULT_CELLS_ACROSS = 8
-# Branches of the valve, read on a plane through the middle of their passages.
-BRANCHES = ("flow_hole", "inner_holes", "spool_holes", "annulus")
 
 
 @dataclass(frozen=True)
@@ -135,16 +134,16 @@ def valve_profile(g: ValveGeometry) -> Profile:
 
 
 def valve_planes(g: ValveGeometry, z_nodes_m: np.ndarray) -> dict[str, float]:
-    """Named planes (m, on node lines): ``inlet_plane``, ``outlet_plane``, ``lower_chamber``
-    and ``inner_chamber`` (P_2 and P_n: the middle of each chamber), ``plate_mid`` and
-    ``spool_holes_mid`` (where the branches' flows are read)."""
+    """Named planes (m, on node lines): ``inlet_plane`` (P_2) and ``outlet_plane`` (P_1) at the
+    ends, ``inner_chamber`` (P_n: the chamber's middle), ``plate_mid`` and ``spool_holes_mid``
+    (where the branches' flows are read)."""
     z = g.z_stations_m()
     lc = g.chamber_length_m
 
     def node(z_m):
         return float(z_nodes_m[np.argmin(np.abs(z_nodes_m - z_m))])
     return {"inlet_plane": z["inlet"], "outlet_plane": z["outlet"],
-            "lower_chamber": node(0.5 * lc), "inner_chamber": node(z["plate_end"] + 0.5 * lc),
+            "inner_chamber": node(z["plate_end"] + 0.5 * lc),
             "plate_mid": node(0.5 * (z["plate_start"] + z["plate_end"])),
             "spool_holes_mid": node(0.5 * (z["spool_start"] + z["spool_holes_end"]))}
 
@@ -164,35 +163,22 @@ def valve_case(g: ValveGeometry, flow_rate_m3_s: float, viscosity_Pa_s: float,
                 MappingProxyType(params), case.profile)
 
 
-def _radial_band_flow(solution: FlowSolution, z_m: float, r0_m: float, r1_m: float) -> float:
-    """Flow in +z (m^3/s) through the z-faces of the node line nearest z_m with r0 < r_c < r1."""
-    m = solution.mesh
-    i = int(np.argmin(np.abs(m.z_nodes_m - z_m)))
-    j = np.nonzero((m.rc_m > r0_m) & (m.rc_m < r1_m))[0]
-    return float(2.0 * np.pi * np.nansum(solution.uz_faces_m_s[i, j]
-                                         * m.zface_area_m2_per_rad[j]))
-
-
 def branch_flows_m3_s(solution: FlowSolution, g: ValveGeometry, planes) -> dict[str, float]:
     """Flow of each branch (m^3/s, +z): the flow hole and the damping-hole ring through the
     bottom plate, the spool-hole ring and the annular gap through the spool."""
     plate, spool = planes["plate_mid"], planes["spool_holes_mid"]
     return {
-        "flow_hole": _radial_band_flow(solution, plate, 0.0, g.flow_hole_radius_m),
-        "inner_holes": _radial_band_flow(solution, plate, g.inner_ring.inner_radius_m,
-                                         g.inner_ring.outer_radius_m),
-        "spool_holes": _radial_band_flow(solution, spool, g.spool_ring.inner_radius_m,
-                                         g.spool_ring.outer_radius_m),
-        "annulus": _radial_band_flow(solution, spool, g.guide_radius_m, g.chamber_radius_m),
+        "flow_hole": flow_rate_m3_s(solution, plate, (0.0, g.flow_hole_radius_m)),
+        "inner_holes": flow_rate_m3_s(solution, plate, (g.inner_ring.inner_radius_m,
+                                                        g.inner_ring.outer_radius_m)),
+        "spool_holes": flow_rate_m3_s(solution, spool, (g.spool_ring.inner_radius_m,
+                                                        g.spool_ring.outer_radius_m)),
+        "annulus": flow_rate_m3_s(solution, spool, (g.guide_radius_m, g.chamber_radius_m)),
     }
 
 
-def ring_mean_radius_m(ring: Ring) -> float:
-    """Mean radius of a ring's slot, m (its pitch circle)."""
-    return 0.5 * (ring.inner_radius_m + ring.outer_radius_m)
-
-
 def ring_pitch_gap_m(ring: Ring) -> float:
-    """Wall left between neighbouring holes on the ring's pitch circle, m (< 0: they overlap):
-    2 pi r_mean / n - d."""
-    return 2.0 * math.pi * ring_mean_radius_m(ring) / ring.count - ring.hole_diameter_m
+    """Wall left between neighbouring holes on the slot's mean circle (pitch circle), m
+    (< 0: they would overlap): 2 pi r_mean / n - d."""
+    r_mean = 0.5 * (ring.inner_radius_m + ring.outer_radius_m)
+    return 2.0 * math.pi * r_mean / ring.count - ring.hole_diameter_m

@@ -154,6 +154,13 @@ def annulus_resistance(inner_radius_m: float, outer_radius_m: float, length_m: f
 
 
 ENERGY_FACTOR_QUADRATURE_POINTS = 64
+# Developed Poiseuille profile in a round tube: kinetic energy 4/3 of the plug flow's.
+DEVELOPED_PIPE_ENERGY_FACTOR = 4.0 / 3.0
+
+
+def annulus_flow_area_m2(r_i: float, r_o: float) -> float:
+    """Flow area pi (r_o^2 - r_i^2) of an annular gap, m^2 (unchecked, SI)."""
+    return math.pi * (r_o * r_o - r_i * r_i)
 
 
 def annulus_energy_factor(inner_radius_m: float, outer_radius_m: float) -> float:
@@ -180,9 +187,8 @@ def annulus_energy_factor(inner_radius_m: float, outer_radius_m: float) -> float
     weights = 0.5 * (r_o - r_i) * w * 2.0 * math.pi * r
     b = (r_o * r_o - r_i * r_i) / math.log(r_o / r_i)
     u = (r_o * r_o - r * r) - b * np.log(r_o / r)
-    area = math.pi * (r_o * r_o - r_i * r_i)
     q = float(np.sum(weights * u))
-    return float(area * np.sum(weights * u * u) / (q * q))
+    return float(annulus_flow_area_m2(r_i, r_o) * np.sum(weights * u * u) / (q * q))
 
 
 def couette_flow_rate(inner_radius_m: float, outer_radius_m: float,

@@ -34,7 +34,7 @@ from lumped.reported import load_reported
 from validation.checks import make_check
 from validation.inertance_fit import InertialLumped, inertial_lumped
 from validation.passage_transient import (TRANSIENT_START_REYNOLDS, TransientTrace,
-                                         hole_transient)
+                                         hole_transient, transient_start_s)
 from validation.passage_cfd import (InstantResult, InstantState, inertial_pressure_Pa,
                                     solve_instant, unique_times)
 from validation.report_context import PROJECT_ROOT
@@ -167,17 +167,6 @@ def group_inertial_dp(states: dict[str, InstantState], names, rho: float) -> flo
 TRANSIENT_STEPS = 12
 QUICK_TRANSIENT_CELLS = 6
 TRANSIENT_END_AFTER_S = 1.0e-4
-
-
-def transient_start_s(history, name: str, t_stroke_max_s: float, reynolds: float) -> float:
-    """Last instant before maximum compression at which passage ``name`` runs at ``reynolds``."""
-    h = unique_times(history)
-    h = h[h["time_s"] <= t_stroke_max_s]
-    above = h[h[f"re_{name}"] > reynolds]
-    t_above = float(above["time_s"].iloc[-1]) if len(above) else float(h["time_s"].iloc[0])
-    later = h[h["time_s"] >= t_above]
-    return float(np.interp(reynolds, later[f"re_{name}"].to_numpy()[::-1],
-                           later["time_s"].to_numpy()[::-1]))
 
 
 def inner_group_transient(buffer, landing, states, cells_per_radius: int | None):

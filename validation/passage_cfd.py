@@ -106,12 +106,17 @@ def check_times(history, times_s) -> None:
                             f"[{t0:g}, {t1:g}] s of the lumped model")
 
 
-def window_times(history, start_s: float, end_s: float, max_instants: int) -> tuple[float, ...]:
-    """Saved instants of the history in [start_s, end_s], at most ``max_instants`` of them
-    (evenly chosen), always including the window's ends."""
+def check_window(history, start_s: float, end_s: float) -> None:
+    """CaseError naming ``--window`` unless start_s < end_s, both inside the landing."""
     if not end_s > start_s:
         raise CaseError(f"--window: T1 = {end_s!r} s must exceed T0 = {start_s!r} s")
     check_times(history, (start_s, end_s))
+
+
+def window_times(history, start_s: float, end_s: float, max_instants: int) -> tuple[float, ...]:
+    """Saved instants of the history in [start_s, end_s], at most ``max_instants`` of them
+    (evenly chosen), always including the window's ends."""
+    check_window(history, start_s, end_s)
     t = history["time_s"].to_numpy()
     inside = t[(t >= start_s) & (t <= end_s)]
     picks = np.unique(np.concatenate([[start_s], inside, [end_s]]))

@@ -55,11 +55,28 @@ class TransientTrace:
         return float(np.interp(time_s, self.time_s, self.dp_Pa))
 
 
+def history_function(history, column: str, scale: float = 1.0):
+    """``column`` of the lumped history times ``scale`` as a function of time (s), linear
+    between the saved instants."""
+    h = unique_times(history)
+    t, values = h["time_s"].to_numpy(), h[column].to_numpy() * scale
+    return lambda time_s: float(np.interp(time_s, t, values))
+
+
 def hole_flow_function(history, name: str, count: int):
     """q(t) of one hole (m^3/s), linear in the lumped history."""
+    return history_function(history, f"q_{name}_m3_s", 1.0 / count)
+
+
+def transient_start_s(history, name: str, t_stroke_max_s: float, reynolds: float) -> float:
+    """Last instant before maximum compression at which passage ``name`` runs at ``reynolds``."""
     h = unique_times(history)
-    t, q = h["time_s"].to_numpy(), h[f"q_{name}_m3_s"].to_numpy() / count
-    return lambda time_s: float(np.interp(time_s, t, q))
+    h = h[h["time_s"] <= t_stroke_max_s]
+    above = h[h[f"re_{name}"] > reynolds]
+    t_above = float(above["time_s"].iloc[-1]) if len(above) else float(h["time_s"].iloc[0])
+    later = h[h["time_s"] >= t_above]
+    return float(np.interp(reynolds, later[f"re_{name}"].to_numpy()[::-1],
+                           later["time_s"].to_numpy()[::-1]))
 
 
 def developed_inlet_norm(mesh, j, r_out_m: float) -> float:

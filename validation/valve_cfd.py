@@ -29,20 +29,20 @@ import numpy as np
 from scipy.optimize import least_squares
 
 from flow2d.errors import CaseError, SolverError
-from flow2d.passages import CONTINUATION_FACTOR, MAX_CFD_REYNOLDS, STEADY_SETTINGS
+from flow2d.passages import MAX_CFD_REYNOLDS, STEADY_SETTINGS, reynolds_ladder
 from flow2d.post import plane_pressure_Pa, plane_reynolds
 from flow2d.solver import BDF2, solve_steady, solve_transient
-from flow2d.valve import (BRANCHES, DEFAULT_CELLS_ACROSS, Ring, ValveGeometry,
+from flow2d.valve import (DEFAULT_CELLS_ACROSS, Ring, ValveGeometry,
                           branch_flows_m3_s, valve_case)
-from lumped.passages import (annulus_conductance_kernel, annulus_energy_factor,
+from lumped.passages import (DEVELOPED_PIPE_ENERGY_FACTOR, annulus_conductance_kernel,
+                             annulus_energy_factor, annulus_flow_area_m2,
                              hagen_poiseuille_kernel)
 from lumped.reynolds import LAMINAR_LIMIT_HOLE
 
 from validation.passage_cfd import unique_times
-from validation.passage_transient import TRANSIENT_START_REYNOLDS, inlet_velocity
+from validation.passage_transient import (TRANSIENT_START_REYNOLDS, history_function,
+                                         inlet_velocity, transient_start_s)
 
-# Developed Poiseuille profile in a round hole: kinetic energy 4/3 of the plug flow's.
-ROUND_HOLE_ENERGY_FACTOR = 4.0 / 3.0
 TRANSIENT_STEPS = 12
 QUICK_CELLS_ACROSS = 5
 QUICK_STEPS = 6
@@ -78,16 +78,16 @@ def ring_equivalent(diameter_m: float, count: int) -> Ring:
         raise CaseError(f"ring of holes: diameter {diameter_m!r} m and count {count!r} must be "
                         "positive")
     g_holes = 1.0 / hagen_poiseuille_kernel(d, 1.0, 1.0, n)
-    inertia_holes = ROUND_HOLE_ENERGY_FACTOR / (n * math.pi * d * d / 4.0)
+    inertia_holes = DEVELOPED_PIPE_ENERGY_FACTOR / (n * math.pi * d * d / 4.0)
 
     def residual(x):
         r_mean, width = x[0] * d, math.exp(x[1]) * d
         r_i, r_o = r_mean - 0.5 * width, r_mean + 0.5 * width
         if r_i <= 0.0:
             return [1e3 * (1.0 - r_i / d), 1e3]
-        area = math.pi * (r_o * r_o - r_i * r_i)
         return [annulus_conductance_kernel(r_i, r_o, 1.0, 1.0) / g_holes - 1.0,
-                annulus_energy_factor(r_i, r_o) / area / inertia_holes - 1.0]
+                annulus_energy_factor(r_i, r_o) / annulus_flow_area_m2(r_i, r_o)
+                / inertia_holes - 1.0]
     x0 = [0.1743 * n, math.log(0.6455)]
     fit = least_squares(residual, x0, xtol=1e-14, ftol=1e-14, gtol=1e-14)
     r_mean, width = fit.x[0] * d, math.exp(fit.x[1]) * d
@@ -158,21 +158,9 @@ class ValveTrace:
     wall_s: float
     solutions: tuple = field(default=(), repr=False, compare=False)
 
-    def p_lower_at(self, time_s: float) -> float:
-        """CFD P_2 linearly interpolated at ``time_s``, Pa."""
-        return float(np.interp(time_s, self.time_s, self.p_lower_Pa))
-
-
-def _history_function(history, column: str):
-    h = unique_times(history)
-    t, values = h["time_s"].to_numpy(), h[column].to_numpy()
-    return lambda time_s: float(np.interp(time_s, t, values))
-
-
 def start_time_s(history, t_stroke_max_s: float, reynolds: float = TRANSIENT_START_REYNOLDS
                  ) -> float:
     """Last instant before t_max at which every hole set's lumped Re is at most ``reynolds``."""
-    from validation.cfd54 import transient_start_s
     return max(transient_start_s(history, name, t_stroke_max_s, reynolds)
                for name in START_PASSAGES)
 
@@ -200,11 +188,7 @@ def steady_start(case, flow_rate_m3_s: float, reynolds: float):
     CaseError
         The continuation stalls even with split steps (names the flow reached).
     """
-    targets, re = [], 1.0
-    while re < reynolds:
-        targets.append(re / reynolds)
-        re *= CONTINUATION_FACTOR
-    targets.append(1.0)
+    targets = [re / reynolds for re in reynolds_ladder(reynolds)] if reynolds > 1.0 else [1.0]
     solution, reached, splits = None, 0.0, 0
     while targets:
         fraction = targets[0]
@@ -290,8 +274,8 @@ def valve_transient(buffer, landing, t_start_s: float | None = None,
         raise CaseError(f"damping valve: steps must be >= 2, got {steps!r}")
     require_seated_spool(history, t0, t1)
     started = time.perf_counter()
-    flow = _history_function(history, "q_displaced_m3_s")
-    p_upper = _history_function(history, "p_upper_Pa")
+    flow = history_function(history, "q_displaced_m3_s")
+    p_upper = history_function(history, "p_upper_Pa")
     at_start = unique_times(history)
     re0 = max(float(np.interp(t0, at_start["time_s"], at_start[f"re_{n}"]))
               for n in START_PASSAGES)
@@ -306,8 +290,8 @@ def valve_transient(buffer, landing, t_start_s: float | None = None,
         raise CaseError(f"damping valve: at the start {t0:g} s the lumped holes run at Re = "
                         f"{re0:.4g}, above {LAMINAR_LIMIT_HOLE:g}: not laminar; start at "
                         f"{start_time_s(history, t_max, LAMINAR_LIMIT_HOLE):.6f} s or later")
-    bore = _history_function(history, "annulus_bore_diameter_m")(t1)
-    length = _history_function(history, "annulus_length_m")(t1)
+    bore = history_function(history, "annulus_bore_diameter_m")(t1)
+    length = history_function(history, "annulus_length_m")(t1)
     geometry = valve_geometry(buffer, bore, length)
     mu, rho = buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3
     q0 = flow(t0)
@@ -337,7 +321,7 @@ def valve_transient(buffer, landing, t_start_s: float | None = None,
         raise CaseError(f"damping valve: the time step after t = {rows[-1][0]:.6f} s did not "
                         f"converge (dt = {dt:.3g} s; {error}); take more steps") from None
     columns = list(zip(*rows))
-    branches = {b: tuple(r[5][b] for r in rows) for b in BRANCHES}
+    branches = {b: tuple(r[5][b] for r in rows) for b in rows[0][5]}
     return ValveTrace(tuple(columns[0]), tuple(columns[1]), tuple(columns[2]), tuple(columns[3]),
                       tuple(columns[4]), branches, tuple(columns[6]), geometry,
                       case.problem.mesh.cell_count, dt, time.perf_counter() - started,

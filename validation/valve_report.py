@@ -27,23 +27,20 @@ import pandas as pd
 from scipy.integrate import solve_ivp
 
 from flow2d.valve import ring_pitch_gap_m
-from lumped.passages import (annulus_conductance_kernel, annulus_energy_factor,
+from lumped.passages import (DEVELOPED_PIPE_ENERGY_FACTOR, annulus_conductance_kernel,
+                             annulus_energy_factor, annulus_flow_area_m2,
                              hagen_poiseuille_kernel, passage_inertance_kernel)
 from lumped.reynolds import LAMINAR_LIMIT_HOLE
 
 from validation.checks import make_check
 from validation.passage_cfd import unique_times
-from validation.valve_cfd import ROUND_HOLE_ENERGY_FACTOR, ValveTrace
+from validation.valve_cfd import ValveTrace
 
 AGREEMENT_TOLERANCE = 0.01
 PAPER_TOLERANCE = 0.03
 CONTINUITY_TOLERANCE = 1e-6
 CIRCUIT_TOLERANCE = 0.03
 DYNAMIC_PART_TOLERANCE = 0.10
-
-
-def _slot_area_m2(r_i: float, r_o: float) -> float:
-    return math.pi * (r_o * r_o - r_i * r_i)
 
 
 def slow_change_inertance(r1: float, i1: float, r2: float, i2: float) -> float:
@@ -60,7 +57,7 @@ def plate_inertance_bounds(trace: ValveTrace, viscosity_Pa_s: float, rho: float
     g = trace.geometry
     a_hole = math.pi * g.flow_hole_radius_m ** 2
     ring = g.inner_ring
-    a_slot = _slot_area_m2(ring.inner_radius_m, ring.outer_radius_m)
+    a_slot = annulus_flow_area_m2(ring.inner_radius_m, ring.outer_radius_m)
     c_slot = annulus_energy_factor(ring.inner_radius_m, ring.outer_radius_m)
     length = g.plate_length_m
     fast = 1.0 / (1.0 / passage_inertance_kernel(a_hole, length, rho)
@@ -69,7 +66,7 @@ def plate_inertance_bounds(trace: ValveTrace, viscosity_Pa_s: float, rho: float
     r_slot = 1.0 / annulus_conductance_kernel(ring.inner_radius_m, ring.outer_radius_m, length,
                                               viscosity_Pa_s)
     slow = slow_change_inertance(
-        r_hole, passage_inertance_kernel(a_hole, length, rho, 1, ROUND_HOLE_ENERGY_FACTOR),
+        r_hole, passage_inertance_kernel(a_hole, length, rho, 1, DEVELOPED_PIPE_ENERGY_FACTOR),
         r_slot, passage_inertance_kernel(a_slot, length, rho, 1, c_slot))
     return fast, slow
 
@@ -79,7 +76,7 @@ def slot_plug_inertance_ratio(ring, length_m: float, rho: float) -> float:
     developed-flow inertance, so at short times it carries this much more inertia)."""
     holes = passage_inertance_kernel(math.pi * ring.hole_diameter_m ** 2 / 4.0, length_m, rho,
                                      ring.count)
-    return passage_inertance_kernel(_slot_area_m2(ring.inner_radius_m, ring.outer_radius_m),
+    return passage_inertance_kernel(annulus_flow_area_m2(ring.inner_radius_m, ring.outer_radius_m),
                                     length_m, rho) / holes
 
 
@@ -93,10 +90,10 @@ def spool_branches(trace: ValveTrace, viscosity_Pa_s: float, rho: float):
                                       viscosity_Pa_s, ring.count)
     i_holes = passage_inertance_kernel(math.pi * ring.hole_diameter_m ** 2 / 4.0,
                                        g.spool_holes_length_m, rho, ring.count,
-                                       ROUND_HOLE_ENERGY_FACTOR)
+                                       DEVELOPED_PIPE_ENERGY_FACTOR)
     ri, ro = g.guide_radius_m, g.chamber_radius_m
     r_gap = 1.0 / annulus_conductance_kernel(ri, ro, g.spool_length_m, viscosity_Pa_s)
-    i_gap = passage_inertance_kernel(_slot_area_m2(ri, ro), g.spool_length_m, rho, 1,
+    i_gap = passage_inertance_kernel(annulus_flow_area_m2(ri, ro), g.spool_length_m, rho, 1,
                                      annulus_energy_factor(ri, ro))
     return (r_holes, i_holes), (r_gap, i_gap)
 

@@ -125,15 +125,21 @@ def _piston_position(t_s):
     return -LC_M + PISTON_M_S * t_s
 
 
-def test_piston_drives_q_equal_to_area_times_speed():
-    """Acceptance 2: Q through the outlet = pi R^2 v to 1e-10 at every step."""
+def piston_flow_error():
+    """(largest |Q / (pi R^2 v) - 1| over 20 steps, the final solution) of the piston case."""
     flows = []
     problem = _piston_problem(_cylinder_mesh(-LC_M))
     motion = BlockMotion(z_lines={0: _piston_position})
     sol = solve_moving(problem, motion, 0.01, 20, BDF2,
                        callback=lambda s: flows.append(flow_rate_m3_s(s, HOLE_LENGTH_M)))
+    return float(np.max(np.abs(np.array(flows) / (np.pi * R_M**2 * PISTON_M_S) - 1.0))), sol
+
+
+def test_piston_drives_q_equal_to_area_times_speed():
+    """Acceptance 2: Q through the outlet = pi R^2 v to 1e-10 at every step."""
+    error, sol = piston_flow_error()
     assert sol.mesh.z_nodes_m[0] == pytest.approx(_piston_position(0.2), rel=1e-12)
-    assert np.max(np.abs(np.array(flows) / (np.pi * R_M**2 * PISTON_M_S) - 1.0)) < 1e-10
+    assert error < 1e-10
 
 
 
@@ -217,8 +223,9 @@ def _momentum(layout, uz, ur, p):
     return np.array([np.sum(vz * uz), np.sum(vr * ur), np.sum(vol * np.nan_to_num(p))])
 
 
-def test_annulus_with_sliding_inner_wall_on_deforming_mesh_matches_couette_poiseuille():
-    """Acceptance 2: flow rate within 0.2 % of BSL 2B.7 (lumped.passages) at every step."""
+def deforming_annulus_errors() -> list[float]:
+    """Q from the CFD dP by BSL 2B.7 over the imposed Q, minus 1, at each of 8 steps of the
+    annulus with a sliding inner wall on an oscillating mesh."""
     mu, ri, ro, length, q, wall = 0.031, 2e-3, 2.5e-3, 10e-3, 1e-7, 0.05
     case = annulus_case(ri, ro, length, q, wall, viscosity_Pa_s=mu, cells_across=48,
                         cells_along=16)
@@ -233,6 +240,12 @@ def test_annulus_with_sliding_inner_wall_on_deforming_mesh_matches_couette_poise
     motion = sinusoidal_motion(mesh, 0.3 * mesh.dz_m.min(), 0.3 * mesh.dr_m.min(), 4e-3)
     solve_moving(case.problem, motion, 5e-4, 8, BDF2, initial=solve_steady(case.problem),
                  callback=record)
+    return errors
+
+
+def test_annulus_with_sliding_inner_wall_on_deforming_mesh_matches_couette_poiseuille():
+    """Acceptance 2: flow rate within 0.2 % of BSL 2B.7 (lumped.passages) at every step."""
+    errors = deforming_annulus_errors()
     assert len(errors) == 8
     assert np.max(np.abs(errors)) < 2e-3
 
@@ -265,12 +278,16 @@ def test_startup_pipe_flow_matches_szymanski_at_tau_0p1():
     assert abs(flow_error) < 0.01
 
 
-def test_bdf2_observed_time_order_against_szymanski():
-    """Acceptance 2: order >= 1.8 from three time steps (fine radial mesh, deforming)."""
+def bdf2_time_order() -> float:
+    """Observed order of the start-up velocity error at 8, 16, 32 steps (256 radial cells)."""
     steps = np.array([8, 16, 32])
     errors = [_startup_error(256, n)[0] for n in steps]
-    order = np.polyfit(np.log(0.1 / steps), np.log(errors), 1)[0]
-    assert order >= 1.8
+    return float(np.polyfit(np.log(0.1 / steps), np.log(errors), 1)[0])
+
+
+def test_bdf2_observed_time_order_against_szymanski():
+    """Acceptance 2: order >= 1.8 from three time steps (fine radial mesh, deforming)."""
+    assert bdf2_time_order() >= 1.8
 
 
 

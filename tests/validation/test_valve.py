@@ -162,9 +162,12 @@ def test_report_checks_of_the_valve_gate_as_designed(trace_and_landing):
     for finding in ("cfd54.valve_plate_inertia", "cfd54.valve_spool_split",
                     "cfd54.valve_downstream_inertia"):
         assert not checks[finding].gating
-    # P2 - P1 is the CFD's own part: negative (deceleration), of the size of the inertia
-    part = trace.p_lower_Pa[-1] - trace.p_upper_Pa[-1]
-    assert -3e6 < part < -1e6
+    # P2 - P1, the CFD's own part, carries at least the plate's plug-flow inertial drop (the
+    # fast-change limit) and the spool group's, which has the same sign
+    fast, _ = plate_inertance_bounds(trace, MU, RHO)
+    rate = np.gradient(np.array(trace.flow_in_m3_s), np.array(trace.time_s))[-1]
+    assert trace.p_lower_Pa[-1] - trace.p_upper_Pa[-1] < fast * rate < 0
+    assert trace.p_inner_Pa[-1] < trace.p_upper_Pa[-1]
 
 
 def test_moving_spool_and_late_start_are_refused(trace_and_landing):
@@ -194,9 +197,7 @@ def test_valve_revolves_into_a_watertight_surface_with_the_fluid_volume(tmp_path
     surface = revolve_profile(profile)
     assert surface.is_watertight and surface.body_count == 4
     mesh = valve_case(g, 1e-6, MU, RHO, cells_across=4).problem.mesh
-    area = np.outer(np.diff(mesh.z_nodes_m), np.diff(mesh.r_nodes_m)) * mesh.rc_m[None, :]
-    fluid = 2.0 * np.pi * np.sum(area[mesh.active])
-    assert exact_volume_m3(surface) == pytest.approx(fluid, rel=1e-9)
+    assert exact_volume_m3(surface) == pytest.approx(mesh.total_volume_m3(), rel=1e-9)
     out = tmp_path / "valve.stl"
     done = subprocess.run([sys.executable, "-m", "validation.cli", "geometry", "--passage",
                            "damping_valve", "--out", str(out)], capture_output=True, text=True)

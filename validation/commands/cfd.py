@@ -153,13 +153,11 @@ def _write_outputs(out: Path, passage: str, results) -> None:
 def _run_transient(args, buffer, history) -> int:
     """--transient: one hole marched through the window; CSV of dP(t), a VTK and PNG per step."""
     from flow2d.passages import cells_per_radius_at, passage_geometry
-    from validation.passage_cfd import check_times, unique_times
+    from validation.passage_cfd import check_window, unique_times
     from validation.passage_transient import hole_transient
 
     t0, t1 = args.window
-    if not t1 > t0:
-        raise CaseError(f"--window: T1 = {t1!r} s must exceed T0 = {t0!r} s")
-    check_times(history, (t0, t1))
+    check_window(history, t0, t1)
     geometry = passage_geometry(buffer, args.passage)
     try:
         trace = hole_transient(geometry, history, t0, t1, (t1 - t0) / args.steps,
@@ -205,14 +203,12 @@ def _run_valve(args, buffer, landing) -> int:
     """--passage damping_valve --transient: the one-piece valve through the window
     (validation.valve_cfd); CSV per instant, a VTK and PNG per step, the two report figures."""
     from validation.cfd54 import calibration_for, implied_buffer
-    from validation.passage_cfd import check_times
+    from validation.passage_cfd import check_window
     from validation.valve_cfd import DEFAULT_CELLS_ACROSS, QUICK_CELLS_ACROSS, valve_transient
     from validation.valve_report import valve_frame
 
     t0, t1 = args.window
-    if not t1 > t0:
-        raise CaseError(f"--window: T1 = {t1!r} s must exceed T0 = {t0!r} s")
-    check_times(landing.history, (t0, t1))
+    check_window(landing.history, t0, t1)
     raw = calibration_for(args.calibration)[1] if args.calibration else {}
     cells = QUICK_CELLS_ACROSS if args.quick else DEFAULT_CELLS_ACROSS
     try:
