@@ -1,9 +1,10 @@
-"""Print the figures the moving-mesh acceptance tests measure (issue 4, acceptance 1 and 2).
+"""Print the figures the tests of issue 4's acceptance 1, 2 (moving mesh) and 5 (STL) measure.
 
 Run:  .venv/bin/python benchmarks/print_ale_figures.py
 
 Each figure is computed by the helper the test named next to it uses (imported from
-tests/flow2d/test_ale.py), so the printed figure and the test cannot drift apart.
+tests/flow2d/test_ale.py and test_stl_profile.py), so the printed figure and the test cannot
+drift apart.
 """
 from __future__ import annotations
 
@@ -15,6 +16,20 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests" / "flow2d"))
 
 import test_ale as ale  # noqa: E402
+import test_stl_profile as stl  # noqa: E402
+
+
+class _Capture:
+    """The bit of pytest's capsys that the STL helper uses: the CLI's standard output."""
+
+    def __init__(self):
+        self._start = 0
+
+    def readouterr(self):
+        import types
+        out = sys.stdout.getvalue()[self._start:]
+        self._start = len(sys.stdout.getvalue())
+        return types.SimpleNamespace(out=out, err="")
 
 
 def main() -> None:
@@ -37,6 +52,14 @@ def main() -> None:
           "test_startup_pipe_flow_matches_szymanski_at_tau_0p1)")
     print(f"BDF2 observed time order: {ale.bdf2_time_order():.3f} (>= 1.8; "
           "test_bdf2_observed_time_order_against_szymanski)")
+    import contextlib
+    import io
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp, contextlib.redirect_stdout(io.StringIO()):
+        difference, gci = stl.sliced_orifice_vs_builtin(Path(tmp), _Capture())
+    print(f"STL orifice sliced and solved vs the built-in orifice (refine 2): {100 * difference:+.3f} %"
+          f", GCI_fine {100 * gci:.3f} % (test_acceptance_5_sliced_orifice_on_its_own_mesh_is_"
+          "within_the_builtin_gci)")
 
 
 if __name__ == "__main__":

@@ -193,6 +193,13 @@ def test_cli_exports_a_passage_that_slices_back_to_its_profile(tmp_path, capsys)
 def test_acceptance_5_sliced_orifice_on_its_own_mesh_is_within_the_builtin_gci(tmp_path, capsys):
     """Issue 4, acceptance 5: the STL of a revolved orifice plate, sliced, meshed by the
     automatic grading and solved, gives the built-in orifice's R within its GCI (refine 2)."""
+    difference, gci_fine = sliced_orifice_vs_builtin(tmp_path, capsys)
+    assert abs(difference) <= gci_fine
+
+
+def sliced_orifice_vs_builtin(tmp_path, capsys) -> tuple[float, float]:
+    """(R of the sliced STL orifice / R of the built-in orifice at refine 2 - 1, that built-in
+    R's GCI_fine), both relative."""
     _, path = _orifice_stl(tmp_path)
     assert main(["orifice", "--radius", str(A), "--length", str(L), "--flow-rate", "1e-10",
                  "--refine", "2", "--gci", "--json"]) == 0
@@ -200,4 +207,4 @@ def test_acceptance_5_sliced_orifice_on_its_own_mesh_is_within_the_builtin_gci(t
     sliced = solve_profile_case(profile_case(profile_from_stl(path), Q_CREEPING, MU,
                                              cells_across=32))[1]
     difference = sliced.resistance_Pa_s_per_m3 / builtin["resistance_Pa_s_per_m3"] - 1.0
-    assert abs(difference) <= builtin["gci"]["gci_fine"]
+    return float(difference), float(builtin["gci"]["gci_fine"])
