@@ -8,8 +8,7 @@ import tomllib
 from pathlib import Path
 
 from lumped.errors import ParameterError
-from lumped.model import (INERTANCE_PASSAGES, PASSAGES, Calibration,
-                          require_whole_inertance_group)
+from lumped.model import INERTANCE_GROUPS, PASSAGES, Calibration, require_whole_inertance_group
 
 INERTANCE_SUFFIX = "_factor"
 MAX_INERTANCE_FACTOR = 10.0   # c far above 4/3 is a unit slip, not a calibration
@@ -18,8 +17,9 @@ MAX_INERTANCE_FACTOR = 10.0   # c far above 4/3 is a unit slip, not a calibratio
 def load_calibration(path: str | Path) -> Calibration:
     """Read a calibration file: ``[passages.<name>] factor = ...`` for names in PASSAGES, an
     optional ``[inertial] inner_holes_quadratic_Pa_s2_m6`` and an optional
-    ``[inertance] <passage>_factor = c`` for the passages of INERTANCE_PASSAGES (I = c rho L /
-    (n A); give all of them or none; other ``[inertance]`` keys are provenance).
+    ``[inertance] <passage>_factor = c`` for the passages of each group of INERTANCE_GROUPS
+    (I = c rho L / (n A); a group gets all of its passages' factors or none; other
+    ``[inertance]`` keys are provenance).
 
     Raises
     ------
@@ -54,10 +54,10 @@ def inertance_factors(table: dict, path: Path) -> tuple[tuple[str, float], ...]:
         key = passage + INERTANCE_SUFFIX
         if key not in table:
             continue
-        if passage not in INERTANCE_PASSAGES:
+        if not any(passage in group for group in INERTANCE_GROUPS):
             raise ParameterError(f"{path}: [inertance] {key} is not supported: only "
-                                 f"{', '.join(INERTANCE_PASSAGES)} (the P2 -> Pn holes, driven "
-                                 "by the body's velocity) take an inertance")
+                                 f"{', '.join(p for g in INERTANCE_GROUPS for p in g)} (the "
+                                 "P2 -> Pn and Pn -> P1 groups of compression) take an inertance")
         value = table[key]
         if isinstance(value, bool) or not isinstance(value, (int, float)) \
                 or not math.isfinite(value) or not 0.0 < value <= MAX_INERTANCE_FACTOR:

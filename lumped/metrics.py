@@ -84,7 +84,8 @@ def energy_residual(plant: Plant, history: pd.DataFrame, v0: float, stroke_max_m
     """
     cols = [history[c].to_numpy() for c in ("stroke_m", "velocity_m_s", "spool_travel_m",
                                              "spool_velocity_m_s")]
-    e0 = mechanical_energy(plant, 0.0, v0, cols[2][0], 0.0) - oil_kinetic_energy(plant, v0)
+    e0 = mechanical_energy(plant, 0.0, v0, cols[2][0], 0.0) \
+        - oil_kinetic_energy(plant, 0.0, v0, cols[2][0], 0.0)
     balance = np.array([
         e0 - mechanical_energy(plant, x, v, xh, vh) - gas_energy(plant, x)
         for x, v, xh, vh in zip(*cols)

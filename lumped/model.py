@@ -16,10 +16,19 @@ walls they pass through:
   together carry Q_in - A_s v_h (the spool's own volume sweeps A_s v_h);
 * P1 = Pa, the polytropic gas of volume A_eff (l_a0 - x).
 
-Optional oil inertia (a calibration's inertance factors, default off): the P2 -> Pn group
-adds I dQ_in/dt = I A_eff x'' to P2 - Pn, with I = rho / sum(n A / (c L)) over its holes.
-Since Q_in = A_eff v, it is an added mass m_a = I A_eff^2 on the body (docs/model.md, "Oil
-inertia (optional)"), and the oil's kinetic energy 1/2 m_a v^2 enters the mechanical energy.
+Optional oil inertia (a calibration's inertance factors, default off), one group at a time:
+
+* P2 -> Pn (inner-cylinder holes): I dQ_in/dt = I A_eff x'' on P2 - Pn, with
+  I = rho / sum(n A / (c L)) over its holes. Since Q_in = A_eff v, it is an added mass
+  m_a = I A_eff^2 on the body.
+* Pn -> P1 (spool holes in parallel with the annulus): the two R-I branches in their
+  slow-change limit, I_n1(x, x_h) = (R_a^2 I_s + R_s^2 I_a) / (R_s + R_a)^2, on the flow
+  D = A_eff v - A_s v_h that the spool's motion leaves to them (the Couette part is left
+  quasi-steady). It depends on the stroke (taper) and the spool travel (annulus length), so the
+  equations are Lagrange's for T_oil = 1/2 I_n1 D^2: a 2 x 2 mass matrix and the velocity terms
+  of a position-dependent inertance.
+
+The oil's kinetic energy enters the mechanical energy (docs/model.md, "Oil inertia (optional)").
 
 Bodies (see docs/model.md for the derivation; the two equations conserve energy exactly):
 
@@ -40,20 +49,25 @@ from dataclasses import dataclass
 from lumped.errors import GeometryError, ParameterError
 from lumped.gas import polytropic_energy
 from lumped.parameters import BufferParameters
-from lumped.passages import (annulus_conductance_kernel, annulus_inner_wall_force_kernel,
-                             couette_flow_rate_kernel, hagen_poiseuille_kernel,
-                             parallel_inertance, tube_inertance_kernel)
+from lumped.passages import (annulus_conductance_kernel, annulus_flow_area_m2,
+                             annulus_inner_wall_force_kernel, couette_flow_rate_kernel,
+                             hagen_poiseuille_kernel, parallel_inertance,
+                             passage_inertance_kernel, slow_change_inertance,
+                             tube_inertance_kernel)
 
 PASSAGES = ("inner_holes", "flow_hole", "spool_holes", "annulus", "one_way_valve")
 DAMPERS = ("variable", "fixed")
 INERTANCE_PASSAGES = ("inner_holes", "flow_hole")   # the P2 -> Pn group, driven by Q_in = A v
+SPOOL_INERTANCE_PASSAGES = ("spool_holes", "annulus")  # the Pn -> P1 group, driven by D
+INERTANCE_GROUPS = (INERTANCE_PASSAGES, SPOOL_INERTANCE_PASSAGES)
+INERTANCE_SLOPE_STEP_M = 1.0e-7   # finite-difference step of dI_n1/dx and dI_n1/dx_h, m
 
 
 @dataclass(frozen=True)
 class Calibration:
     """Multipliers of the Hagen-Poiseuille resistances, R = factor * R_HP, per passage name,
     an optional inertial term dP = R Q + R2 Q|Q| on the inner-cylinder holes (Pa s^2 m^-6), and
-    optional inertance factors c per hole of INERTANCE_PASSAGES, I = c rho L / (n A) (none: the
+    optional inertance factors c per passage of INERTANCE_GROUPS, I = c rho L / (n A) (none: the
     quasi-steady model; a group has all of its passages' factors or none)."""
     factors: tuple[tuple[str, float], ...] = ()
     inner_holes_quadratic_Pa_s2_m6: float = 0.0
@@ -104,6 +118,8 @@ class Plant:
     density_kg_m3: float
     stroke_end_m: float
     inertance_inner_kg_m4: float = 0.0
+    inertance_spool_holes_kg_m4: float = 0.0
+    annulus_inertance_factor: float = 0.0
 
     @property
     def gas_volume0_m3(self) -> float:
@@ -184,6 +200,7 @@ def build_plant(buffer: BufferParameters, mass_kg: float | None = None, damper: 
         density_kg_m3=oil.density_kg_m3,
         stroke_end_m=buffer.cylinders.stroke_end_m,
         inertance_inner_kg_m4=inner_inertance(buffer, calibration),
+        **_spool_group_inertance_constants(buffer, calibration),
     )
 
 
@@ -207,16 +224,35 @@ def inner_inertance(buffer: BufferParameters, calibration: Calibration) -> float
                                 for h, c in zip(holes, factors)))
 
 
+def _spool_group_inertance_constants(buffer: BufferParameters, calibration: Calibration) -> dict:
+    """Plant fields of the Pn -> P1 group's inertance: the spool holes' I_s = c rho l_3 / (n A)
+    (Pa s^2 m^-3) and the annulus' factor c_a (its I_a = c_a rho L / A_ann follows the state);
+    zeros when off."""
+    factors = [calibration.inertance_factor(n) for n in SPOOL_INERTANCE_PASSAGES]
+    require_whole_inertance_group([n for n, c in zip(SPOOL_INERTANCE_PASSAGES, factors)
+                                   if c is not None])
+    if all(c is None for c in factors):
+        return {}
+    holes = buffer.spool_holes
+    return {"inertance_spool_holes_kg_m4": tube_inertance_kernel(
+                holes.diameter_m, holes.length_m, buffer.oil.density_kg_m3, holes.count,
+                factors[0]),
+            "annulus_inertance_factor": factors[1]}
+
+
 def require_whole_inertance_group(passages_with_factor, key_suffix: str = "") -> None:
-    """Raise ParameterError unless all of INERTANCE_PASSAGES, or none, have an inertance factor
-    (the holes share one pressure drop, so they share one inertia); the message names the
-    missing ones, each followed by ``key_suffix`` (a file's key names)."""
+    """Raise ParameterError unless, for each group of INERTANCE_GROUPS, all of its passages or
+    none have an inertance factor (a group's passages share one pressure drop, so they share
+    one inertia); the message names the missing ones, each followed by ``key_suffix`` (a
+    file's key names)."""
     given = set(passages_with_factor)
-    missing = [p + key_suffix for p in INERTANCE_PASSAGES if p not in given]
-    if given and missing:
-        raise ParameterError(f"inertance factors must be given for all of "
-                             f"{', '.join(p + key_suffix for p in INERTANCE_PASSAGES)} (the holes "
-                             f"share one pressure drop) or for none; missing {', '.join(missing)}")
+    for group in INERTANCE_GROUPS:
+        missing = [p + key_suffix for p in group if p not in given]
+        if given & set(group) and missing:
+            raise ParameterError(
+                f"inertance factors must be given for all of "
+                f"{', '.join(p + key_suffix for p in group)} (they share one pressure drop) or "
+                f"for none; missing {', '.join(missing)}")
 
 
 def _hole_conductance(holes, viscosity, factor=1.0, length_m=None):
@@ -238,6 +274,38 @@ def bore_radius(plant: Plant, x: float) -> float:
     """Radius of the annular chamber at stroke x: linear taper d_7 -> d_6 over taper_m, in m."""
     s = min(max(x / plant.taper_m, 0.0), 1.0)
     return plant.bore_large_m + (plant.bore_small_m - plant.bore_large_m) * s
+
+
+def spool_group_inertance(plant: Plant, x: float, xh: float) -> float:
+    """I_n1 of the Pn -> P1 group at stroke x and spool travel x_h (m), Pa s^2 m^-3; 0 when off.
+
+    The spool holes (R_s, I_s) and the annulus' pressure-driven flow (R_a, I_a = c_a rho L /
+    A_ann, L = l_h0 + x_h) are two parallel R-I branches; for changes slow against their
+    circulation's time constant (I_s + I_a) / (R_s + R_a) they act as one passage of
+    inertance lumped.passages.slow_change_inertance.
+    """
+    if plant.annulus_inertance_factor == 0.0:
+        return 0.0
+    r_i, r_o = plant.guide_radius_m, bore_radius(plant, x)
+    length = plant.annulus_l0_m + max(xh, 0.0)
+    r_annulus = plant.annulus_factor / annulus_conductance_kernel(r_i, r_o, length,
+                                                                  plant.viscosity_Pa_s)
+    i_annulus = passage_inertance_kernel(annulus_flow_area_m2(r_i, r_o), length,
+                                         plant.density_kg_m3, 1.0, plant.annulus_inertance_factor)
+    return slow_change_inertance(1.0 / plant.g_spool_m3_s_Pa, plant.inertance_spool_holes_kg_m4,
+                                 r_annulus, i_annulus)
+
+
+def spool_group_inertance_slopes(plant: Plant, x: float, xh: float) -> tuple[float, float, float]:
+    """(I_n1, dI_n1/dx, dI_n1/dx_h) at (x, x_h): Pa s^2 m^-3 and Pa s^2 m^-4; central difference
+    in x, forward in x_h (the spool travel starts at its seat, x_h = 0); zeros when off."""
+    if plant.annulus_inertance_factor == 0.0:
+        return 0.0, 0.0, 0.0
+    h = INERTANCE_SLOPE_STEP_M
+    inertance = spool_group_inertance(plant, x, xh)
+    d_x = (spool_group_inertance(plant, x + h, xh) - spool_group_inertance(plant, x - h, xh)) / (2 * h)
+    d_xh = (spool_group_inertance(plant, x, xh + h) - inertance) / h
+    return inertance, d_x, d_xh
 
 
 def network(plant: Plant, x: float, v: float, xh: float, vh: float):
@@ -309,26 +377,53 @@ def accelerations(plant: Plant, x: float, v: float, xh: float, vh: float,
         (x'', x_h'', network tuple, contact indicator in N): on a stop the indicator is the
         stop's reaction (the spool leaves the stop when it falls to zero); when free, zero.
 
-    With an inertance the network's P2 is its quasi-steady part; the returned network carries
-    P2 + I A_eff x'' and the body carries the added mass m_a = I A_eff^2.
+    With an oil inertance the network's pressures are raised by their inertial parts: P2 by
+    I A_eff x'' of the P2 -> Pn group, P2 and Pn by the Pn -> P1 group's
+    p_I = I_n1 D' + 1/2 (dI_n1/dt) D, D = A_eff v - A_s v_h (:func:`spool_group_pressure`).
+    Both act on the bodies, P2 on A_eff and Pn on A_s, so the accelerations solve a 2 x 2
+    mass matrix (:func:`body_mass_matrix`) and the oil stores 1/2 m_a v^2 + 1/2 I_n1 D^2.
     """
     net = network(plant, x, v, xh, vh) if net is None else net
-    spool = spool_free_force(plant, net, xh)
-    m_h, m_a = plant.mass_spool_kg, plant.added_mass_kg
-    body = (plant.mass_body_kg + m_h) * plant.gravity_m_s2 - net[0] * plant.area_m2
+    area, a_s = plant.area_m2, plant.spool_area_m2
+    inertia, slope_x, slope_xh = spool_group_inertance_slopes(plant, x, xh)
+    flow = area * v - a_s * vh
+    half_rate = 0.5 * (slope_x * v + slope_xh * vh) * flow      # 1/2 (dI_n1/dt) D, Pa
+    f_body = (plant.mass_body_kg + plant.mass_spool_kg) * plant.gravity_m_s2 \
+        - (net[0] + half_rate) * area
+    f_spool = spool_free_force(plant, net, xh) + half_rate * a_s
+    m11, m12, m22 = _mass_matrix(plant, inertia)
     if mode == SpoolMode.FREE:
-        a = (body + spool) / (plant.mass_body_kg + m_a)
-        return a, a + spool / m_h, _with_inertia(plant, net, a), 0.0
-    a = body / (plant.mass_body_kg + m_h + m_a)
-    reaction = -(spool + m_h * a) if mode == SpoolMode.SEATED else spool + m_h * a
-    return a, 0.0, _with_inertia(plant, net, a), reaction
+        det = m11 * m22 - m12 * m12
+        a, ah, reaction = (f_body * m22 - m12 * f_spool) / det, \
+            (m11 * f_spool - m12 * f_body) / det, 0.0
+    else:
+        a, ah = f_body / m11, 0.0
+        push = m12 * a - f_spool       # the stop's force on the spool along x_h (up positive)
+        reaction = push if mode == SpoolMode.SEATED else -push
+    return a, ah, _with_inertia(plant, net, a, inertia * (area * a - a_s * ah) + half_rate), \
+        reaction
 
 
-def _with_inertia(plant: Plant, net: tuple, a: float) -> tuple:
-    """The network with P2 raised by the oil's inertial pressure I dQ_in/dt = I A_eff a."""
-    if plant.inertance_inner_kg_m4 == 0.0:
+def spool_group_pressure(plant: Plant, x: float, v: float, xh: float, vh: float, a: float,
+                         ah: float) -> float:
+    """Inertial pressure of the Pn -> P1 group, p_I = I_n1 D' + 1/2 (dI_n1/dt) D, Pa.
+
+    It is the slow-change limit of two parallel R-I branches whose shares of the flow change
+    with the state (docs/model.md); p_I D = d/dt (1/2 I_n1 D^2) exactly.
+    """
+    inertia, slope_x, slope_xh = spool_group_inertance_slopes(plant, x, xh)
+    area, a_s = plant.area_m2, plant.spool_area_m2
+    flow = area * v - a_s * vh
+    return inertia * (area * a - a_s * ah) + 0.5 * (slope_x * v + slope_xh * vh) * flow
+
+
+def _with_inertia(plant: Plant, net: tuple, a: float, group_dp: float) -> tuple:
+    """The network with the oil's inertial pressures: P2 raised by I A_eff x'' of the P2 -> Pn
+    group and by the Pn -> P1 group's ``group_dp`` (Pa), Pn by ``group_dp``."""
+    if plant.inertance_inner_kg_m4 == 0.0 and group_dp == 0.0:
         return net
-    return (net[0] + plant.inertance_inner_kg_m4 * plant.area_m2 * a,) + tuple(net[1:])
+    return (net[0] + plant.inertance_inner_kg_m4 * plant.area_m2 * a + group_dp,
+            net[1] + group_dp) + tuple(net[2:])
 
 
 def rhs(plant: Plant, mode: str = SpoolMode.SEATED, evaluate=None):
@@ -345,38 +440,53 @@ def rhs(plant: Plant, mode: str = SpoolMode.SEATED, evaluate=None):
     return f
 
 
-def impact(plant: Plant, v: float, vh: float) -> tuple[float, float]:
-    """Perfectly inelastic spool-stop impact: momentum of spool + body (+ the oil's added mass)
-    kept, relative speed lost. Returns (new body velocity in m/s, energy dissipated in J)."""
-    m, m_h = plant.mass_body_kg + plant.added_mass_kg, plant.mass_spool_kg
-    v_new = v - m_h * vh / (m + m_h)
-    return v_new, 0.5 * m * m_h / (m + m_h) * vh * vh
+def body_mass_matrix(plant: Plant, x: float, xh: float) -> tuple[float, float, float]:
+    """(M_11, M_12, M_22) of the kinetic energy in (v, v_h), kg: bodies, the P2 -> Pn oil's
+    added mass and the Pn -> P1 group's I_n1 (x, x_h) on D = A_eff v - A_s v_h."""
+    return _mass_matrix(plant, spool_group_inertance(plant, x, xh))
+
+
+def _mass_matrix(plant: Plant, inertia: float) -> tuple[float, float, float]:
+    area, a_s, m_h = plant.area_m2, plant.spool_area_m2, plant.mass_spool_kg
+    return (plant.mass_body_kg + m_h + plant.added_mass_kg + inertia * area * area,
+            -m_h - inertia * area * a_s, m_h + inertia * a_s * a_s)
+
+
+def impact(plant: Plant, x: float, v: float, xh: float, vh: float) -> tuple[float, float]:
+    """Perfectly inelastic spool-stop impact at (x, x_h): the stop's impulse acts along x_h
+    only, so the generalized momentum M_11 v + M_12 v_h (bodies and oil) is kept and v_h is
+    lost. Returns (new body velocity in m/s, energy dissipated in J)."""
+    m11, m12, m22 = body_mass_matrix(plant, x, xh)
+    return v + m12 * vh / m11, 0.5 * (m22 - m12 * m12 / m11) * vh * vh
 
 
 def touchdown(plant: Plant, v0: float) -> tuple[float, float]:
     """Body velocity just after touchdown (m/s) and the energy lost there (J).
 
-    The oil in the P2 -> Pn holes is at rest when the outer cylinder meets the ground; with an
-    inertance it must take the flow A_eff v at once, a perfectly inelastic start that keeps
-    (M + m_h) v0 = (M + m_h + m_a) v. Without one, (v0, 0) exactly.
+    The oil in the passages is at rest when the outer cylinder meets the ground; with an
+    inertance it must take the flow A_eff v at once (the spool on its seat), a perfectly
+    inelastic start that keeps (M + m_h) v0 = M_11(0, 0) v. Without one, (v0, 0) exactly.
     """
-    m_a = plant.added_mass_kg
-    if m_a == 0.0:
-        return v0, 0.0
+    m11 = body_mass_matrix(plant, 0.0, 0.0)[0]
     m = plant.mass_body_kg + plant.mass_spool_kg
-    return m * v0 / (m + m_a), 0.5 * m * m_a / (m + m_a) * v0 * v0
+    if m11 == m:
+        return v0, 0.0
+    v = m * v0 / m11
+    return v, 0.5 * m * v0 * v0 - 0.5 * m11 * v * v
 
 
-def oil_kinetic_energy(plant: Plant, v: float) -> float:
-    """1/2 I Q_in^2 = 1/2 m_a v^2: kinetic energy of the oil in the P2 -> Pn holes, J."""
-    return 0.5 * plant.added_mass_kg * v * v
+def oil_kinetic_energy(plant: Plant, x: float, v: float, xh: float, vh: float) -> float:
+    """1/2 I Q_in^2 + 1/2 I_n1 D^2 = 1/2 m_a v^2 + 1/2 I_n1(x, x_h) (A_eff v - A_s v_h)^2: the
+    kinetic energy of the oil in the inertial passages, J (0 when the inertance is off)."""
+    flow = plant.area_m2 * v - plant.spool_area_m2 * vh
+    return 0.5 * plant.added_mass_kg * v * v + 0.5 * spool_group_inertance(plant, x, xh) * flow * flow
 
 
 def mechanical_energy(plant: Plant, x: float, v: float, xh: float, vh: float) -> float:
-    """Kinetic (bodies and the oil in the holes) + spring + stop energy minus the gravity
+    """Kinetic (bodies and the oil in the passages) + spring + stop energy minus the gravity
     potential released, in J."""
     m, m_h, g = plant.mass_body_kg, plant.mass_spool_kg, plant.gravity_m_s2
-    kinetic = 0.5 * m * v * v + 0.5 * m_h * (v - vh) ** 2 + oil_kinetic_energy(plant, v)
+    kinetic = 0.5 * m * v * v + 0.5 * m_h * (v - vh) ** 2 + oil_kinetic_energy(plant, x, v, xh, vh)
     potential = -(m + m_h) * g * x + m_h * g * xh
     spring = 0.5 * plant.spring_N_m * (plant.preload_m + xh) ** 2
     return kinetic + potential + spring

@@ -107,6 +107,14 @@ def parallel_inertance(*inertances: float) -> float:
     return 1.0 / sum(1.0 / i for i in inertances)
 
 
+def slow_change_inertance(r1: float, i1: float, r2: float, i2: float) -> float:
+    """Inertance of two parallel R-I branches for changes slow against their circulation's
+    time constant (I_1 + I_2) / (R_1 + R_2), Pa s^2 m^-3:
+    dP = R_eq Q + I_eff dQ/dt with I_eff = (R_2^2 I_1 + R_1^2 I_2) / (R_1 + R_2)^2
+    (each branch's inertance weighted by the square of its share of the flow)."""
+    return (r2 * r2 * i1 + r1 * r1 * i2) / (r1 + r2) ** 2
+
+
 def _annulus_radii(inner_radius_m: float, outer_radius_m: float) -> tuple[float, float]:
     r_i = _require_positive("inner_radius_m", inner_radius_m)
     r_o = _require_positive("outer_radius_m", outer_radius_m)

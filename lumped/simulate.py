@@ -149,9 +149,9 @@ def _next_mode(plant: Plant, y: np.ndarray, event: str) -> tuple[str, np.ndarray
     """Mode after ``event`` and the state after the impact (if any)."""
     y = y.copy()
     if event in ("spool_seats", "spool_hits_top"):
-        y[1], loss = impact(plant, y[1], y[3])
-        y[3], y[4] = 0.0, y[4] + loss
         y[2] = 0.0 if event == "spool_seats" else plant.spool_travel_m
+        y[1], loss = impact(plant, y[0], y[1], y[2], y[3])
+        y[3], y[4] = 0.0, y[4] + loss
         mode = SpoolMode.SEATED if event == "spool_seats" else SpoolMode.AT_TOP
         return (mode, y) if _contact_reaction(plant, y, mode) > 0.0 else (SpoolMode.FREE, y)
     return SpoolMode.FREE, y

@@ -29,7 +29,8 @@ from scipy.integrate import solve_ivp
 from flow2d.valve import ring_pitch_gap_m
 from lumped.passages import (DEVELOPED_PIPE_ENERGY_FACTOR, annulus_conductance_kernel,
                              annulus_energy_factor, annulus_flow_area_m2,
-                             hagen_poiseuille_kernel, passage_inertance_kernel)
+                             hagen_poiseuille_kernel, passage_inertance_kernel,
+                             slow_change_inertance)
 from lumped.reynolds import LAMINAR_LIMIT_HOLE
 
 from validation.checks import make_check
@@ -41,12 +42,6 @@ PAPER_TOLERANCE = 0.03
 CONTINUITY_TOLERANCE = 1e-6
 CIRCUIT_TOLERANCE = 0.03
 DYNAMIC_PART_TOLERANCE = 0.10
-
-
-def slow_change_inertance(r1: float, i1: float, r2: float, i2: float) -> float:
-    """Inertance of two parallel R-I branches for changes slow against I/R (Pa s^2 m^-3):
-    dP = R_eq Q + I_eff dQ/dt with I_eff = (R_2^2 I_1 + R_1^2 I_2) / (R_1 + R_2)^2."""
-    return (r2 * r2 * i1 + r1 * r1 * i2) / (r1 + r2) ** 2
 
 
 def plate_inertance_bounds(trace: ValveTrace, viscosity_Pa_s: float, rho: float

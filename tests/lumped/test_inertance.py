@@ -78,7 +78,7 @@ def test_oil_kinetic_energy_is_the_columns(buffer, plant):
     v_hole = plant.area_m2 * v / hole_area_sum(buffer)
     column = 0.5 * buffer.oil.density_kg_m3 * buffer.inner_holes.length_m \
         * hole_area_sum(buffer) * v_hole**2
-    assert oil_kinetic_energy(plant, v) == pytest.approx(C * column, rel=1e-12)
+    assert oil_kinetic_energy(plant, 0.05, v, 0.0, 0.0) == pytest.approx(C * column, rel=1e-12)
     without = build_plant(buffer)
     state = (0.05, v, 0.0, 0.0)
     assert mechanical_energy(plant, *state) - mechanical_energy(without, *state) == \
@@ -93,7 +93,7 @@ def test_touchdown_is_a_step_in_velocity_that_keeps_momentum(plant):
     v, loss = touchdown(plant, v0)
     assert m * v0 == pytest.approx((m + m_a) * v, rel=1e-14)
     assert loss == pytest.approx(0.5 * m * v0**2 - 0.5 * (m + m_a) * v**2, rel=1e-10)
-    v_new, spool_loss = impact(plant, 1.0, 0.5)   # the spool's stop impact keeps the oil too
+    v_new, spool_loss = impact(plant, 0.1, 1.0, 0.0, 0.5)   # the spool's stop impact keeps the oil too
     before = 0.5 * (plant.mass_body_kg + m_a) + 0.5 * plant.mass_spool_kg * 0.25
     assert spool_loss == pytest.approx(before - 0.5 * (m + m_a) * v_new**2, rel=1e-10)
 
@@ -146,7 +146,8 @@ def test_calibration_file_applies_the_inertance(tmp_path, buffer):
     ("inner_holes_factor = 1.0\nflow_hole_factor = true\n", "flow_hole_factor"),
     ("inner_holes_factor = 1.0\nflow_hole_factor = 1.0e6\n", "flow_hole_factor"),
     ("inner_holes_factor = 1.0\nflow_hole_factor = nan\n", "flow_hole_factor"),
-    ("spool_holes_factor = 1.0\n", "spool_holes_factor"),
+    ("one_way_valve_factor = 1.0\n", "one_way_valve_factor"),
+    ("spool_holes_factor = 1.0\n", "annulus_factor"),
     ("inner_holes_factor = 1.0\n", "flow_hole_factor"),
 ])
 def test_bad_inertance_names_the_key_and_the_file(tmp_path, body, key):

@@ -1,0 +1,169 @@
+"""The optional inertance of the Pn -> P1 group (spool holes in parallel with the annulus):
+the slow-change limit of two parallel R-I branches against the circuit's own equations, the
+power balance of the bodies and the oil at a free-spool state, the spool-stop impact, and the
+energy balance and inertial pressure of a landing with it."""
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import lumped
+from lumped.calibration import load_calibration
+from lumped.model import (Calibration, SpoolMode, accelerations, build_plant, gas_energy, impact,
+                          mechanical_energy, network, spool_group_inertance,
+                          spool_group_pressure)
+from lumped.passages import (annulus_conductance_kernel, annulus_flow_area_m2,
+                             hagen_poiseuille_kernel, slow_change_inertance, tube_inertance)
+
+BOTH = (("inner_holes", 1.2), ("flow_hole", 1.2), ("spool_holes", 4 / 3), ("annulus", 1.2))
+SPOOL_ONLY = (("spool_holes", 4 / 3), ("annulus", 1.2))
+
+
+@pytest.fixture(scope="module")
+def buffer():
+    return lumped.load_buffer()
+
+
+def circuit_pressure(r_s, i_s, r_a_of_t, i_a, flow_of_t, rate_of_t, t_end):
+    """dP(t_end) of two parallel R-I branches carrying flow(t) (Q_s + Q_a = D), integrated from
+    rest with its own equations: (I_s + I_a) Q_s' = R_a (D - Q_s) + I_a D' - R_s Q_s."""
+    def rhs(t, y):
+        return [(r_a_of_t(t) * (flow_of_t(t) - y[0]) + i_a * rate_of_t(t) - r_s * y[0])
+                / (i_s + i_a)]
+    r_a0 = r_a_of_t(0.0)
+    q0 = flow_of_t(0.0) * r_a0 / (r_s + r_a0)
+    sol = solve_ivp(rhs, (0.0, t_end), [q0], method="Radau", rtol=1e-11, atol=1e-18)
+    q_s = sol.y[0, -1]
+    return r_s * q_s + i_s * rhs(t_end, [q_s])[0]
+
+
+def test_slow_change_limit_is_the_circuits_ramp_response():
+    """Constant branches, flow ramping at a constant rate: after the circulation decays
+    (time constant (I_s + I_a)/(R_s + R_a)) the drop is R_p D + I_eff D' exactly."""
+    r_s, i_s, r_a, i_a = 4.0e7, 6.9e5, 6.0e8, 4.2e5
+    tau = (i_s + i_a) / (r_s + r_a)
+    rate, t_end = -0.6, 30 * tau
+    dp = circuit_pressure(r_s, i_s, lambda t: r_a, i_a, lambda t: 0.01 + rate * t,
+                          lambda t: rate, t_end)
+    r_p = r_s * r_a / (r_s + r_a)
+    inertial = dp - r_p * (0.01 + rate * t_end)
+    assert inertial == pytest.approx(slow_change_inertance(r_s, i_s, r_a, i_a) * rate, rel=1e-6)
+    assert abs(inertial) > 1.5 * abs(rate / (1 / i_s + 1 / i_a))   # not the plug-flow limit
+
+
+def test_changing_split_adds_half_the_inertance_rate():
+    """Constant flow, annulus resistance growing slowly (the gap closing): the drop's inertial
+    part is 1/2 (dI_eff/dt) D, the circuit's, and not (dI_eff/dt) D."""
+    r_s, i_s, i_a, flow = 4.0e7, 6.9e5, 4.2e5, 0.01
+    tau = (i_s + i_a) / (r_s + 1e8)
+    growth, t_end = 1e8 / (200 * tau), 100 * tau        # R_a: 1e8 -> 1.5e8 Pa s/m^3
+    r_a = lambda t: 1e8 + growth * t                     # noqa: E731
+    dp = circuit_pressure(r_s, i_s, r_a, i_a, lambda t: flow, lambda t: 0.0, t_end)
+    r_end = r_a(t_end)
+    inertial = dp - r_s * r_end / (r_s + r_end) * flow
+    h = 1e-6 * t_end
+    rate = (slow_change_inertance(r_s, i_s, r_a(t_end + h), i_a)
+            - slow_change_inertance(r_s, i_s, r_a(t_end - h), i_a)) / (2 * h)
+    assert inertial == pytest.approx(0.5 * rate * flow, rel=0.02)
+
+
+def test_group_inertance_is_the_branches(buffer):
+    """I_n1 at a state from the spool holes' and the annulus' own laws (seated: L = l_h0)."""
+    plant = build_plant(buffer, calibration=Calibration(inertance_factors=SPOOL_ONLY))
+    x = 0.2
+    r_i = buffer.annulus.spool_guide_diameter_m / 2
+    r_o = 0.5 * (buffer.annulus.chamber_large_diameter_m + (
+        buffer.annulus.chamber_small_diameter_m - buffer.annulus.chamber_large_diameter_m)
+        * x / buffer.annulus.taper_length_m)
+    length, mu, rho = buffer.annulus.initial_length_m, buffer.oil.viscosity_Pa_s, \
+        buffer.oil.density_kg_m3
+    holes = buffer.spool_holes
+    r_s = hagen_poiseuille_kernel(holes.diameter_m, holes.length_m, mu, holes.count)
+    i_s = tube_inertance(holes.diameter_m, holes.length_m, rho, holes.count, 4 / 3)
+    r_a = 1.0 / annulus_conductance_kernel(r_i, r_o, length, mu)
+    i_a = 1.2 * rho * length / annulus_flow_area_m2(r_i, r_o)
+    expected = (r_a**2 * i_s + r_s**2 * i_a) / (r_s + r_a) ** 2
+    assert spool_group_inertance(plant, x, 0.0) == pytest.approx(expected, rel=1e-10)
+    assert build_plant(buffer).annulus_inertance_factor == 0.0
+    assert spool_group_inertance(build_plant(buffer), x, 0.0) == 0.0
+
+
+def _power_residual(plant, state, mode):
+    """|dE_mech/dt + P1 A_eff v + dissipation| / |P1 A_eff v| along the motion at ``state``."""
+    x, v, xh, vh = state
+    a, ah, net, _ = accelerations(plant, x, v, xh, vh, mode)
+    h = 1e-7
+    def energy(s):  # noqa: E306
+        return mechanical_energy(plant, x + s * v, v + s * a, xh + s * vh, vh + s * ah) \
+            + gas_energy(plant, x + s * v)
+    rate = (energy(h) - energy(-h)) / (2 * h)
+    gas_power = net[2] * plant.area_m2 * v
+    return abs(rate + net[8]) / abs(gas_power)
+
+
+@pytest.mark.parametrize("mode, state", [
+    (SpoolMode.FREE, (0.19, 0.8, 0.004, 0.3)),
+    (SpoolMode.FREE, (0.05, 2.2, 0.002, -0.4)),
+    (SpoolMode.SEATED, (0.2, 0.3, 0.0, 0.0)),
+])
+def test_bodies_and_oil_keep_the_power_balance(buffer, mode, state):
+    """d/dt (kinetic + potential + gas energy) = -dissipation at any state: the mass matrix,
+    the inertial pressure on both bodies and the 1/2 dI/dt D term are consistent."""
+    plant = build_plant(buffer, calibration=Calibration(inertance_factors=BOTH))
+    assert _power_residual(plant, state, mode) < 1e-6
+    x, v, xh, vh = state
+    a, ah, net, _ = accelerations(plant, x, v, xh, vh, mode)
+    quasi = network(plant, x, v, xh, vh)
+    group = spool_group_pressure(plant, x, v, xh, vh, a, ah)
+    scale = 1e-12 * quasi[0]    # round-off of the pressures, Pa
+    assert net[1] - quasi[1] == pytest.approx(group, abs=scale)
+    assert net[0] - quasi[0] == pytest.approx(
+        group + plant.inertance_inner_kg_m4 * plant.area_m2 * a, abs=scale)
+
+
+def test_spool_impact_keeps_the_generalized_momentum(buffer):
+    """The stop's impulse acts on the spool only: M_11 v + M_12 v_h is kept, and the energy
+    lost is the kinetic energy before minus after (bodies and oil)."""
+    plant = build_plant(buffer, calibration=Calibration(inertance_factors=BOTH))
+    x, v, vh = 0.2, 0.5, -0.8
+    v_new, loss = impact(plant, x, v, 0.0, vh)
+    before = mechanical_energy(plant, x, v, 0.0, vh)
+    after = mechanical_energy(plant, x, v_new, 0.0, 0.0)
+    assert loss == pytest.approx(before - after, rel=1e-10)
+    assert loss > 0
+    i = spool_group_inertance(plant, x, 0.0)
+    a, a_s, m_h = plant.area_m2, plant.spool_area_m2, plant.mass_spool_kg
+    m11 = plant.mass_body_kg + m_h + plant.added_mass_kg + i * a * a
+    assert m11 * v_new == pytest.approx(m11 * v - (m_h + i * a * a_s) * vh, rel=1e-12)
+
+
+def test_landing_with_both_groups(buffer):
+    """Energy balance below 1e-4; at maximum compression (spool seated, zero flow) the
+    Pn -> P1 group's drop is its inertial pressure I_n1 A_eff x'' alone (a decelerating
+    column lowers Pn below P1)."""
+    result = lumped.simulate(buffer, calibration=Calibration(inertance_factors=BOTH))
+    assert result.metrics["energy_residual"] < 1e-4
+    t, y = result.events["max_stroke"]
+    plant = result.plant
+    a, _, net, _ = accelerations(plant, *map(float, y[:4]), SpoolMode.SEATED)
+    expected = spool_group_inertance(plant, y[0], 0.0) * plant.area_m2 * a
+    assert net[1] - net[2] == pytest.approx(expected, rel=1e-6, abs=1e-3)
+    assert expected < -0.2e6
+
+
+def test_calibration_file_with_both_groups(tmp_path, buffer):
+    path = tmp_path / "cal.toml"
+    path.write_text("[inertance]\nspool_holes_factor = 1.3333\nannulus_factor = 1.2\n")
+    calibration = load_calibration(path)
+    assert dict(calibration.inertance_factors) == {"spool_holes": 1.3333, "annulus": 1.2}
+    plant = build_plant(buffer, calibration=calibration)
+    holes = buffer.spool_holes
+    assert plant.inertance_spool_holes_kg_m4 == pytest.approx(
+        1.3333 * buffer.oil.density_kg_m3 * holes.length_m
+        / (holes.count * math.pi * holes.diameter_m**2 / 4), rel=1e-12)
+    assert plant.inertance_inner_kg_m4 == 0.0
+    path.write_text("[inertance]\nannulus_factor = 1.2\n")
+    with pytest.raises(lumped.ParameterError, match="spool_holes_factor"):
+        load_calibration(path)
+    np.testing.assert_equal(plant.annulus_inertance_factor, 1.2)
