@@ -285,11 +285,12 @@ def _inertial_check(r: Cfd54Result):
               f"c = {i.fit.factor:.4f} x rho L/A fitted over t = {i.fit.window_s[0]:.6f}-"
               f"{i.fit.window_s[1]:.6f} s ({len(i.fit.fit_times_s)} instants of the transient), "
               f"checked at t_max = {r.time_s:.6f} s (transient CFD) and at the inertial "
-              f"landing's own maximum compression t = {i.time_s:.5f} s (lumped, I A_eff x'' = "
-              f"{i.inertial_dp_Pa / 1e6:+.3f} MPa; added mass {i.added_mass_kg:.0f} kg; energy "
-              f"residual {i.energy_residual:.1e}); the lumped model "
-              f"has no inertance on the P_n -> P_1 group, whose plug estimate "
-              f"{r.inertial_dp_downstream_Pa / 1e6:+.3f} MPa the CFD side carries"))
+              f"landing's own maximum compression t = {i.time_s:.5f} s (lumped, inertial part of "
+              f"P2 {i.inertial_dp_Pa / 1e6:+.3f} MPa; added mass {i.added_mass_kg:.0f} kg; energy "
+              f"residual {i.energy_residual:.1e}); for the P_n -> P_1 group the CFD side carries "
+              f"the plug estimate {r.inertial_dp_downstream_Pa / 1e6:+.3f} MPa, the lumped model "
+              f"its slow-change value {i.spool_group_dp_Pa / 1e6:+.3f} MPa (the one-piece valve "
+              "resolves it: cfd54.valve_downstream_inertia)"))
 
 
 def _quasi_steady_transient_checks(r: Cfd54Result, inertia_Pa: float) -> tuple:
@@ -396,10 +397,8 @@ def _valve_parts(r: Cfd54Result, ctx) -> tuple[tuple, tuple, tuple, tuple]:
                "CFD, lumped model, and two parallel R-I branches"),)
     tables = (Table("valve_transient", "One-piece damping valve through maximum compression "
                     "(CFD against the lumped model)", frame),)
-    area = ctx.buffer.cylinders.effective_area_m2
-    inertance = r.inertial.added_mass_kg / area**2 if r.inertial is not None else None
     checks = valve_checks(r.valve, r.inertial, r.paper_Pa, PAPER_SOURCE, r.landing.history,
-                          mu, rho, inertance, r.valve_early)
+                          mu, rho, r.valve_early)
     return figures, tables, checks, (valve_paragraph(r.valve, r.inertial),)
 
 
@@ -452,10 +451,13 @@ def _inertia_paragraph(r: Cfd54Result) -> tuple[str, ...]:
         return ()
     return (
         "With the optional oil inertance (dP = R Q + I dQ/dt on the P_2 -> P_n holes, "
-        f"I = c rho L / (n A), an added mass of {i.added_mass_kg:.0f} kg on the landing body; "
+        f"I = c rho L / (n A), an added mass of {i.added_mass_kg:.0f} kg on the landing body; on "
+        "the P_n -> P_1 group the slow-change limit of its two R-I branches, spool holes and "
+        f"annulus, I_n1 = {i.spool_group_inertance_kg_m4:.4g} Pa s2/m3 at maximum compression; "
         "docs/model.md, 'Oil inertia (optional)') the lumped model reaches its maximum "
         f"compression at t = {i.time_s:.5f} s with p_lower = {i.p_lower_Pa / 1e6:.3f} MPa "
-        f"(I A_eff x'' = {i.inertial_dp_Pa / 1e6:+.3f} MPa), "
+        f"(inertial part {i.inertial_dp_Pa / 1e6:+.3f} MPa, of which "
+        f"{i.spool_group_dp_Pa / 1e6:+.3f} MPa the P_n -> P_1 group's), "
         f"{100 * (r.transient_p_lower_Pa / i.p_lower_Pa - 1):+.2f} % from the transient CFD "
         "(gating check cfd54.transient_cfd_vs_inertial_lumped, 1 %). c is calibrated from the "
         "same transient CFD, so the split matters: c is fitted over the instants "
@@ -469,9 +471,10 @@ def _inertia_paragraph(r: Cfd54Result) -> tuple[str, ...]:
         "therefore an extrapolation of the law by a few time steps, not an independent "
         "measurement; c grows through the march (from plug flow towards 4/3 as the profile "
         "develops from its steady start), so the fitted c lies below the pointwise c at t_max "
-        "and depends on when the march starts. The lumped side compares at its own maximum compression, which the "
-        "added mass delays; it has no inertance on the P_n -> P_1 group "
-        f"({r.inertial_dp_downstream_Pa / 1e6:+.3f} MPa by the plug estimate on the CFD side).",
+        "and depends on when the march starts. The lumped side compares at its own maximum "
+        "compression, which the added mass delays; on the CFD side of this check the "
+        f"P_n -> P_1 group is the plug estimate ({r.inertial_dp_downstream_Pa / 1e6:+.3f} MPa), "
+        "which the one-piece valve below replaces by a CFD of its own.",
     )
 
 

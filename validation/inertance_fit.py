@@ -18,7 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from lumped.passages import tube_inertance_kernel
+from lumped.passages import (DEVELOPED_PIPE_ENERGY_FACTOR, annulus_energy_factor,
+                             tube_inertance_kernel)
 
 START_STEPS_SKIPPED = 2     # instants after the steady start left out of the fit
 CHECK_GAP_STEPS = 1         # instants before t_max left out (the check's own neighbourhood)
@@ -113,6 +114,18 @@ def lumped_factors(fit: InertanceFit, buffer, cfd_damping_hole_diameter_m: float
     return (("inner_holes", fit.factor * ratio * ratio), ("flow_hole", fit.factor))
 
 
+def spool_group_factors(buffer) -> tuple[tuple[str, float], ...]:
+    """Inertance factors of the Pn -> P1 group (not fitted): the developed-flow kinetic-energy
+    factors, 4/3 for the spool holes and the exact annulus profile's at the small bore d_6 (the
+    gap of maximum compression, lumped.passages.annulus_energy_factor). The one-piece valve CFD
+    tests that its spool holes and gap act as R-I branches with these inertances
+    (cfd54.valve_spool_split, cfd54.valve_downstream_inertia)."""
+    ann = buffer.annulus
+    return (("spool_holes", DEVELOPED_PIPE_ENERGY_FACTOR),
+            ("annulus", annulus_energy_factor(ann.spool_guide_diameter_m / 2.0,
+                                              ann.chamber_small_diameter_m / 2.0)))
+
+
 def fit_from_trace(landing, states, trace, rho: float) -> InertanceFit:
     """Fit c to a damping-hole trace of the quasi-steady calibrated ``landing`` (R of one hole:
     the calibrated lumped resistance, which the implied geometry reproduces)."""
@@ -137,10 +150,13 @@ def inertance_entries(fit: InertanceFit, buffer, geometry_buffer, applied: bool)
     """The ``[inertance]`` table of a calibration file: the applied factors (only when
     ``applied``), the fitted ones and where they came from."""
     factors = dict(lumped_factors(fit, buffer, geometry_buffer.inner_holes.diameter_m))
-    entries = {f"{n}_factor": c for n, c in factors.items()} if applied else {}
+    spool = dict(spool_group_factors(buffer))
+    entries = {f"{n}_factor": c for n, c in (factors | spool).items()} if applied else {}
     entries.update({
         "fitted_inner_holes_factor": factors["inner_holes"],
         "fitted_flow_hole_factor": factors["flow_hole"],
+        "developed_spool_holes_factor": spool["spool_holes"],
+        "developed_annulus_factor": spool["annulus"],
         "cfd_factor": fit.factor,
         "fit_times_s": list(fit.fit_times_s),
         "fit_pointwise_factors": list(fit.pointwise_factors),
@@ -150,8 +166,11 @@ def inertance_entries(fit: InertanceFit, buffer, geometry_buffer, applied: bool)
         "note": ("dP = R Q + I dQ/dt of the P2 -> Pn group, I = c rho L / (n A); c fitted to a "
                  "transient flow2d march of one damping hole (validation.passage_transient) "
                  "over fit_times_s, before maximum compression (check_time_s, kept for the "
-                 "check cfd54.transient_cfd_vs_inertial_lumped); applied only with "
-                 "`hpbuffer calibrate --inertance` (docs/model.md, 'Oil inertia (optional)')"),
+                 "check cfd54.transient_cfd_vs_inertial_lumped); the Pn -> P1 group (spool "
+                 "holes || annulus, slow-change limit of two R-I branches) takes the "
+                 "developed-flow factors developed_*, tested by the one-piece valve CFD; "
+                 "applied only with `hpbuffer calibrate --inertance` (docs/model.md, 'Oil "
+                 "inertia (optional)')"),
     })
     return entries
 
@@ -180,8 +199,12 @@ class InertialLumped:
     time_s, stroke_m, p_lower_Pa : float
         The inertial landing's maximum compression (its own max_stroke event), s, m, Pa.
     inertial_dp_Pa : float
-        I A_eff x'' there, Pa.
+        P2's inertial part there (both groups), Pa.
     added_mass_kg, energy_residual : float
+    inner_inertance_kg_m4, spool_group_inertance_kg_m4 : float
+        I of the P2 -> Pn group and I_n1 of the Pn -> P1 group at that instant, Pa s^2 m^-3.
+    spool_group_dp_Pa : float
+        The Pn -> P1 group's inertial pressure there (Pn - P1 at zero flow), Pa.
     """
     fit: InertanceFit
     factors: tuple[tuple[str, float], ...]
@@ -192,26 +215,29 @@ class InertialLumped:
     inertial_dp_Pa: float
     added_mass_kg: float
     energy_residual: float
+    inner_inertance_kg_m4: float = 0.0
+    spool_group_inertance_kg_m4: float = 0.0
+    spool_group_dp_Pa: float = 0.0
 
 
 def p_lower_at_stroke_max(landing) -> tuple[float, float]:
     """(P2 with the oil's inertial pressure, that inertial pressure) at the max_stroke event, Pa."""
-    from lumped.model import accelerations, network
+    from lumped.model import network
 
     t, y = landing.events["max_stroke"]
-    h = landing.history
-    mode = h["spool_mode"].iloc[int(np.argmin(np.abs(h["time_s"].to_numpy() - t)))]
     state = tuple(map(float, y[:4]))
-    p2 = accelerations(landing.plant, *state, mode)[2][0]
+    p2 = accelerations_at(landing, t, state)[0]
     return float(p2), float(p2 - network(landing.plant, *state)[0])
 
 
 def inertial_lumped(buffer, quasi, raw: dict, landing, states, trace) -> InertialLumped:
-    """Run the lumped model with the oil inertance: the calibration file's fitted factors when
-    it records them, else the fit to ``trace`` (the comparison's own transient)."""
+    """Run the lumped model with the oil inertance: on the P2 -> Pn group the calibration file's
+    fitted factors when it records them, else the fit to ``trace`` (the comparison's own
+    transient); on the Pn -> P1 group the developed-flow factors (:func:`spool_group_factors`)."""
     import dataclasses
 
     import lumped
+    from lumped.model import spool_group_inertance
 
     fit = fit_from_trace(landing, states, trace, buffer.oil.density_kg_m3)
     recorded = fitted_factors(raw)
@@ -220,9 +246,25 @@ def inertial_lumped(buffer, quasi, raw: dict, landing, states, trace) -> Inertia
     else:
         factors = lumped_factors(fit, buffer, 2.0 * states["inner_holes"].geometry.radius_m)
         source = "this section's own transient (the calibration file records none)"
+    factors = tuple(factors) + spool_group_factors(buffer)
     base = quasi or lumped.Calibration()
     run = lumped.simulate(buffer, calibration=dataclasses.replace(base, inertance_factors=factors))
     p2, inertial = p_lower_at_stroke_max(run)
     t, y = run.events["max_stroke"]
+    state = tuple(map(float, y[:4]))
+    net = accelerations_at(run, t, state)
     return InertialLumped(fit, factors, source, float(t), float(y[0]), p2, inertial,
-                          run.plant.added_mass_kg, float(run.metrics["energy_residual"]))
+                          run.plant.added_mass_kg, float(run.metrics["energy_residual"]),
+                          run.plant.inertance_inner_kg_m4,
+                          spool_group_inertance(run.plant, state[0], state[2]),
+                          float(net[1] - net[2]))
+
+
+def accelerations_at(landing, t: float, state: tuple):
+    """The network (with the inertial pressures) of ``landing`` at ``state``, its contact mode
+    taken from the history sample nearest t."""
+    from lumped.model import accelerations
+
+    h = landing.history
+    mode = h["spool_mode"].iloc[int(np.argmin(np.abs(h["time_s"].to_numpy() - t)))]
+    return accelerations(landing.plant, *state, mode)[2]

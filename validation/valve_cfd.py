@@ -158,6 +158,9 @@ class ValveTrace:
     wall_s: float
     solutions: tuple = field(default=(), repr=False, compare=False)
 
+START_REYNOLDS_ROUNDOFF = 1e-9  # relative: Re at start_time_s's instant, read back, may exceed
+
+
 def start_time_s(history, t_stroke_max_s: float, reynolds: float = TRANSIENT_START_REYNOLDS
                  ) -> float:
     """Last instant before t_max at which every hole set's lumped Re is at most ``reynolds``."""
@@ -282,11 +285,12 @@ def valve_transient(buffer, landing, t_start_s: float | None = None,
     if start not in START_KINDS:
         raise CaseError(f"damping valve: start must be one of {', '.join(START_KINDS)}, "
                         f"got {start!r}")
-    if start == STEADY_START and re0 > MAX_CFD_REYNOLDS:
+    reach = 1.0 + START_REYNOLDS_ROUNDOFF   # start_time_s's own instants pass the guards
+    if start == STEADY_START and re0 > MAX_CFD_REYNOLDS * reach:
         raise CaseError(f"damping valve: at the start {t0:g} s the lumped holes run at Re = "
                         f"{re0:.4g}, above {MAX_CFD_REYNOLDS:g}, the steady laminar solve's "
                         f"reach; start at {start_time_s(history, t_max):.6f} s or later")
-    if re0 > LAMINAR_LIMIT_HOLE:
+    if re0 > LAMINAR_LIMIT_HOLE * reach:
         raise CaseError(f"damping valve: at the start {t0:g} s the lumped holes run at Re = "
                         f"{re0:.4g}, above {LAMINAR_LIMIT_HOLE:g}: not laminar; start at "
                         f"{start_time_s(history, t_max, LAMINAR_LIMIT_HOLE):.6f} s or later")

@@ -2,7 +2,8 @@
 
 What the valve's transient is held against:
 
-* the lumped model with the fitted oil inertance (validation.inertance_fit), at its maximum
+* the lumped model with the oil inertance (validation.inertance_fit: the P2 -> Pn group's
+  fitted, the Pn -> P1 group's the slow-change limit of its two R-I branches), at its maximum
   compression: the gating 1 % check of issue 4, acceptance 3, and the paper's 54 MPa (3 %).
   P2 = P1 + (the CFD's part), and P1 is the lumped gas pressure itself, so these two mainly
   test the stroke; the CFD's own part, P2 - P1, is compared with the lumped inertance law at
@@ -16,7 +17,10 @@ What the valve's transient is held against:
 * two parallel branches with resistance R_k and inertance I_k (the spool holes and the annular
   gap: Hagen-Poiseuille and the exact annulus law with their developed-flow inertances) driven
   by the same inlet flow, started from the CFD's own split at its steady start: how they share
-  the deceleration (by 1/I on this time scale, not by eq. 10's 1/R).
+  the deceleration (by 1/I on this time scale, not by eq. 10's 1/R), and the drop P_n - P_1
+  they need at t_max. Started instead from their slow-change split (the state a long
+  deceleration leaves, which the lumped model assumes) they give the lumped model's drop; the
+  difference is what the CFD's late start leaves out.
 """
 from __future__ import annotations
 
@@ -93,11 +97,17 @@ def spool_branches(trace: ValveTrace, viscosity_Pa_s: float, rho: float):
     return (r_holes, i_holes), (r_gap, i_gap)
 
 
-def circuit_spool_flow(trace: ValveTrace, viscosity_Pa_s: float, rho: float) -> np.ndarray:
-    """Flow of the spool-hole branch (m^3/s) at the trace's times from two parallel R-I
-    branches driven by the trace's inlet flow: dp = R_k Q_k + I_k dQ_k/dt, Q_1 + Q_2 = q_in,
-    i.e. (I_1 + I_2) Q_1' = R_2 q_in + I_2 q_in' - (R_1 + R_2) Q_1, started from the CFD's
-    own split at the first instant (its steady start)."""
+def circuit_spool_flow(trace: ValveTrace, viscosity_Pa_s: float, rho: float,
+                       relaxed: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """Flow of the spool-hole branch (m^3/s) and the drop P_n - P_1 it needs (Pa) at the trace's
+    times from two parallel R-I branches driven by the trace's inlet flow:
+    dp = R_k Q_k + I_k dQ_k/dt, Q_1 + Q_2 = q_in, i.e.
+    (I_1 + I_2) Q_1' = R_2 q_in + I_2 q_in' - (R_1 + R_2) Q_1.
+
+    Started from the CFD's own split at the first instant (its start), or, with ``relaxed``,
+    from the slow-change split R_2 q_in / (R_1 + R_2) + (I_2 R_1 - I_1 R_2) q_in' / (R_1 + R_2)^2
+    that a deceleration longer than (I_1 + I_2) / (R_1 + R_2) leaves.
+    """
     (r1, i1), (r2, i2) = spool_branches(trace, viscosity_Pa_s, rho)
     t = np.array(trace.time_s)
     q = np.array(trace.flow_in_m3_s)
@@ -107,10 +117,20 @@ def circuit_spool_flow(trace: ValveTrace, viscosity_Pa_s: float, rho: float) -> 
         q_in = np.interp(time_s, t, q)
         dq = np.interp(time_s, t, rate)
         return [(r2 * q_in + i2 * dq - (r1 + r2) * y[0]) / (i1 + i2)]
-    q1_0 = trace.branch_flows_m3_s["spool_holes"][0]
+    q1_0 = ((r2 * q[0] + (i2 * r1 - i1 * r2) * rate[0] / (r1 + r2)) / (r1 + r2) if relaxed
+            else trace.branch_flows_m3_s["spool_holes"][0])
     sol = solve_ivp(rhs, (t[0], t[-1]), [q1_0], t_eval=t, rtol=1e-10, atol=1e-16,
                     method="LSODA", max_step=(t[-1] - t[0]) / 50)
-    return sol.y[0]
+    flow = sol.y[0]
+    drop = np.array([r1 * qk + i1 * rhs(tk, [qk])[0] for tk, qk in zip(t, flow)])
+    return flow, drop
+
+
+def circulation_time_s(trace: ValveTrace, viscosity_Pa_s: float, rho: float) -> float:
+    """(I_1 + I_2) / (R_1 + R_2) of the spool holes and the gap: the time in which their
+    circulation forgets its start, s."""
+    (r1, i1), (r2, i2) = spool_branches(trace, viscosity_Pa_s, rho)
+    return (i1 + i2) / (r1 + r2)
 
 
 def lumped_columns(trace: ValveTrace, history) -> dict[str, np.ndarray]:
@@ -128,7 +148,7 @@ def valve_frame(trace: ValveTrace, landing, viscosity_Pa_s: float, rho: float) -
     """Per instant of the march: the inlet flow, CFD and lumped P_2 and P_n, and each branch's
     flow from the CFD, the lumped model and (spool holes) the parallel R-I branches."""
     lumped = lumped_columns(trace, landing.history)
-    circuit = circuit_spool_flow(trace, viscosity_Pa_s, rho)
+    circuit = circuit_spool_flow(trace, viscosity_Pa_s, rho)[0]
     rows = []
     for k, t in enumerate(trace.time_s):
         row = {"time_s": t, "flow_in_m3_s": trace.flow_in_m3_s[k],
@@ -148,15 +168,12 @@ def valve_frame(trace: ValveTrace, landing, viscosity_Pa_s: float, rho: float) -
 
 def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str,
                  history, viscosity_Pa_s: float, rho: float,
-                 lumped_inertance: float | None = None, early: ValveTrace | None = None
-                 ) -> tuple:
+                 early: ValveTrace | None = None) -> tuple:
     """The valve's checks (see the module): P_2 at t_max against the inertial lumped model and
     the paper (gating), continuity (gating), and the findings: the inertia band of the plate,
-    the R-I split, the CFD's dynamic part against the lumped inertance law
-    (``lumped_inertance``: the lumped model's I on the P_2 -> P_n group, Pa s^2 m^-6 per A^2,
-    i.e. Pa s^2 m^-3), the P_n -> P_1 inertia the lumped model lacks, and (``early``) the
-    valve started from the Stokes field at the laminar limit against the inertial lumped
-    model."""
+    the R-I split and the P_n - P_1 drop it needs, the CFD's dynamic part against the lumped
+    inertance laws of both groups, and (``early``) the valve started from the Stokes field at
+    the laminar limit against the inertial lumped model."""
     p2 = trace.p_lower_Pa[-1]
     t_max = trace.time_s[-1]
     checks = [make_check(
@@ -168,7 +185,8 @@ def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str
              f" {trace.cells} cells, dt = {1e6 * trace.dt_s:.3g} us) marched from its steady "
              f"state at t = {trace.time_s[0]:.6f} s to t_max = {t_max:.6f} s with the lumped "
              "displaced flow at its inlet; the inertance was fitted to the damping-hole "
-             "transient, not to this run")] if inertial is not None else []
+             "transient, not to this run; the P_n -> P_1 group's is not fitted (developed-flow "
+             "inertances, slow-change limit)")] if inertial is not None else []
     checks.append(make_check(
         "cfd54.valve_cfd_vs_paper", "one-piece valve CFD p_lower at maximum compression vs the "
         "paper's Fluent peak", p2, paper_Pa, paper_source, PAPER_TOLERANCE, unit="Pa"))
@@ -199,7 +217,7 @@ def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str
              f"fast {fast * rate / 1e6:+.4f} MPa, slow {slow * rate / 1e6:+.4f} MPa; the "
              "entrance and exit added mass is in neither bound (non-gating: a plausibility "
              "band, not a reference)"))
-    circuit = circuit_spool_flow(trace, viscosity_Pa_s, rho)
+    circuit, circuit_drop = circuit_spool_flow(trace, viscosity_Pa_s, rho)
     q_spool = flows["spool_holes"][-1]
     lumped_spool = float(lumped_columns(trace, history)["spool_holes"][-1])
     checks.append(make_check(
@@ -214,47 +232,70 @@ def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str
              "scale, by 1/R (eq. 10) only on scales beyond I/R. The branches start from the "
              "CFD's own split at its steady start (the slot's jet feeds the spool holes), so "
              "this tests the sharing of the deceleration, not the start"))
-    if inertial is not None and lumped_inertance is not None:
-        checks.append(_dynamic_part_check(trace, inertial, lumped_inertance, rate, dp_plate,
-                                          rho))
+    if inertial is not None:
+        checks.append(_dynamic_part_check(trace, inertial, rate, dp_plate, rho))
     if early is not None and inertial is not None:
-        checks.append(_early_start_check(trace, early, inertial))
-    dp_down = trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1]
-    checks.append(make_check(
-        "cfd54.valve_downstream_inertia", "one-piece valve CFD P_n - P_1 at t_max (the lumped "
-        "model has no inertance on the P_n -> P_1 group: its P_n - P_1 is 0 there)",
-        trace.p_inner_Pa[-1], trace.p_upper_Pa[-1], "lumped model (P_n = P_1 at zero flow)",
-        AGREEMENT_TOLERANCE, unit="Pa", gating=False,
-        note=f"{dp_down / 1e6:+.4f} MPa ({100 * dp_down / trace.p_upper_Pa[-1]:+.2f} % of P_1): "
-             "the part of the oil's inertia the lumped model leaves out"))
+        checks.append(_early_start_check(trace, early, inertial, viscosity_Pa_s, rho))
+    checks.append(_downstream_check(trace, inertial, circuit_drop[-1], viscosity_Pa_s, rho))
     return tuple(checks)
 
 
-def _early_start_check(trace, early, inertial):
+def _downstream_check(trace, inertial, circuit_drop_Pa, viscosity_Pa_s, rho):
+    """The CFD's P_n - P_1 at t_max (zero flow: all inertial) against two parallel R-I branches
+    from the CFD's own start (non-gating finding), with the lumped slow-change value beside."""
+    dp_down = trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1]
+    relaxed = circuit_spool_flow(trace, viscosity_Pa_s, rho, relaxed=True)[1][-1]
+    tau = circulation_time_s(trace, viscosity_Pa_s, rho)
+    lumped_text = (f"; the lumped model (slow-change limit of the same branches, I_n1 = "
+                   f"{inertial.spool_group_inertance_kg_m4:.4g} Pa s2/m3) has "
+                   f"{inertial.spool_group_dp_Pa / 1e6:+.4f} MPa at its own t_max"
+                   if inertial is not None else "")
+    return make_check(
+        "cfd54.valve_downstream_inertia", "one-piece valve CFD P_n - P_1 at t_max vs two "
+        "parallel R-I branches (spool holes, annular gap) from the CFD's own start",
+        dp_down, float(circuit_drop_Pa), "parallel R-I branches: Hagen-Poiseuille and the exact "
+        "annulus law with developed-flow inertances", DYNAMIC_PART_TOLERANCE, unit="Pa",
+        gating=False,
+        note=f"CFD {dp_down / 1e6:+.4f} MPa, branches {circuit_drop_Pa / 1e6:+.4f} MPa from the "
+             f"CFD's start at t = {trace.time_s[0]:.6f} s; started from their slow-change split "
+             f"(a long deceleration) they need {relaxed / 1e6:+.4f} MPa: the circulation "
+             f"forgets its start in (I_1 + I_2)/(R_1 + R_2) = {1e3 * tau:.3g} ms, and the march "
+             f"is {1e3 * (trace.time_s[-1] - trace.time_s[0]):.3g} ms long{lumped_text}. The "
+             "entrance and exit added mass is in neither side's branches")
+
+
+def _early_start_check(trace, early, inertial, viscosity_Pa_s, rho):
     """The valve started earlier, from the Stokes field at the laminar limit, against the
-    inertial lumped model (non-gating finding: the steady start's bias measured)."""
+    inertial lumped model (gating, 1 %, when the report runs it: the full report does)."""
     p2 = early.p_lower_Pa[-1]
+    own, relaxed = (circuit_spool_flow(early, viscosity_Pa_s, rho, relaxed=r)[1][-1]
+                    for r in (False, True))
     return make_check(
         "cfd54.valve_early_start_vs_inertial_lumped", "one-piece valve CFD p_lower at maximum "
         "compression, started at the laminar limit, vs the lumped p_lower with the calibrated "
         "oil inertance", p2, inertial.p_lower_Pa, "lumped model with the oil inertance "
-        "(validation.inertance_fit)", AGREEMENT_TOLERANCE, unit="Pa", gating=False,
+        "(validation.inertance_fit)", AGREEMENT_TOLERANCE, unit="Pa",
         note=f"started at t = {early.time_s[0]:.6f} s (lumped Re {LAMINAR_LIMIT_HOLE:g}) from the "
              f"Stokes field, {len(early.time_s) - 1} steps of {1e6 * early.dt_s:.3g} us, "
              f"{early.cells} cells: P2 - Pn = {(p2 - early.p_inner_Pa[-1]) / 1e6:+.4f} MPa, "
              f"Pn - P1 = {(early.p_inner_Pa[-1] - early.p_upper_Pa[-1]) / 1e6:+.4f} MPa; "
              f"{(p2 - trace.p_lower_Pa[-1]) / 1e6:+.4f} MPa from the steady start at "
              f"t = {trace.time_s[0]:.6f} s (the gating check), which discards the deceleration "
-             "before it; the lumped inertance was calibrated on a steady-started hole "
-             "transient and has none on the P_n -> P_1 group")
+             "before it. The lumped P_n -> P_1 group is in its slow-change limit "
+             f"({inertial.spool_group_dp_Pa / 1e6:+.4f} MPa); two R-I branches driven by this "
+             f"run's inlet flow need {own / 1e6:+.4f} MPa from its start and "
+             f"{relaxed / 1e6:+.4f} MPa from a relaxed one: "
+             f"{(own - relaxed) / 1e6:+.4f} MPa of the difference is the start; the P_2 -> P_n "
+             "inertance was calibrated on a steady-started hole transient")
 
 
-def _dynamic_part_check(trace, inertial, lumped_inertance, rate, dp_plate, rho):
-    """The CFD's own part of p_lower, P2 - P1 at t_max, against the lumped inertance law
-    I dQ/dt at the same instant of the driving landing (non-gating finding)."""
+def _dynamic_part_check(trace, inertial, rate, dp_plate, rho):
+    """The CFD's own part of p_lower, P2 - P1 at t_max, against the lumped inertance laws of
+    both groups, (I + I_n1) dQ/dt at the same instant of the driving landing (non-gating)."""
     g = trace.geometry
     part = trace.p_lower_Pa[-1] - trace.p_upper_Pa[-1]
-    lumped_dp = lumped_inertance * rate
+    inner_dp = inertial.inner_inertance_kg_m4 * rate
+    lumped_dp = inner_dp + inertial.spool_group_inertance_kg_m4 * rate
     ratio = slot_plug_inertance_ratio(g.inner_ring, g.plate_length_m, rho)
     return make_check(
         "cfd54.valve_dynamic_part", "one-piece valve CFD P2 - P1 at t_max (the part of p_lower "
@@ -264,8 +305,10 @@ def _dynamic_part_check(trace, inertial, lumped_inertance, rate, dp_plate, rho):
         unit="Pa", gating=False,
         note=f"CFD {part / 1e6:+.4f} MPa = plate {dp_plate / 1e6:+.4f} + spool group "
              f"{(trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1]) / 1e6:+.4f} MPa; lumped "
-             f"{lumped_dp / 1e6:+.4f} MPa on the plate only. The lumped model has no "
-             "inertance on the P_n -> P_1 group; the damping-hole slot matches the holes' "
+             f"{lumped_dp / 1e6:+.4f} MPa = plate {inner_dp / 1e6:+.4f} + spool group "
+             f"{(lumped_dp - inner_dp) / 1e6:+.4f} MPa (slow-change limit: a long "
+             "deceleration; the march starts from a steady state, see "
+             "cfd54.valve_downstream_inertia). The damping-hole slot matches the holes' "
              f"developed-flow inertance, so its plug-flow inertance is {ratio:.3f} times "
              "theirs, and on this 0.12 ms march the response is close to plug flow; the "
              "entrance and exit added mass adds to the CFD side. The 1 % check on p_lower "
@@ -297,16 +340,15 @@ def valve_paragraph(trace: ValveTrace, inertial) -> str:
         f"to maximum compression ({trace.cells} cells, {len(trace.time_s) - 1} steps, "
         f"{trace.wall_s:.0f} s), it gives p_lower = {p2 / 1e6:.3f} MPa there{against} and "
         f"P_n - P_1 = {(trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1]) / 1e6:+.3f} MPa, the "
-        "inertia of the spool group that the lumped model lacks. Since P2 = P1 + the CFD's "
-        "part and P1 is the lumped gas pressure, the 1 % check mainly tests the stroke; the "
-        "CFD's part itself is set against the lumped inertance law in cfd54.valve_dynamic_part. "
-        "The march starts from a steady state and so discards the deceleration before it: "
-        "the one-dimensional unsteady estimate of benchmarks/valve_start_bias.py puts the drop "
-        "at t_max 0.19-0.30 MPa larger after 1-5 ms of prior deceleration (0.09-0.10 MPa on "
-        "the plate, which the damping-hole transient that calibrated the lumped inertance "
-        "shares; 0.09-0.20 MPa on the spool group, which the lumped model lacks), i.e. "
-        "p_lower 0.8-1.0 % below the inertial lumped model instead of 0.66 %; the march "
-        "started from the Stokes field at the laminar limit measures it (full report only: "
+        "inertia of the spool group, which two parallel R-I branches from the same start "
+        "reproduce (cfd54.valve_downstream_inertia). Since P2 = P1 + the CFD's part and P1 is "
+        "the lumped gas pressure, the 1 % check mainly tests the stroke; the CFD's part itself "
+        "is set against the lumped inertance laws in cfd54.valve_dynamic_part. The march starts "
+        "from a steady state and so discards the deceleration before it: the spool group's "
+        "circulation forgets its start in about 1.8 ms, the march is 0.12 ms long, and the "
+        "lumped model, whose P_n -> P_1 group is in its slow-change limit, assumes a long "
+        "deceleration. The march started from the Stokes field at the laminar limit, 1.2 ms "
+        "before t_max, carries most of it (full report only, gating: "
         "cfd54.valve_early_start_vs_inertial_lumped). At its steady start the jet "
         "of the damping-hole slot feeds the coaxial spool-hole slot 10 mm above it, so the "
         "annular gap carries less than eq. 10's share; the coaxial rings are the "

@@ -100,6 +100,7 @@ def test_calibration_chain_writes_the_fitted_inertance(quick_loop, tmp_path):
     import tomllib
     from lumped.calibration import load_calibration
     from validation.calibration_file import implied_buffer_of
+    from lumped.passages import annulus_energy_factor
     from validation.inertance_fit import calibrate_inertance, fitted_factors, lumped_factors
     buffer, loop = quick_loop
     implied = implied_buffer_of(buffer, loop)
@@ -111,7 +112,11 @@ def test_calibration_chain_writes_the_fitted_inertance(quick_loop, tmp_path):
     applied = write_calibration(tmp_path / "app.toml", loop, buffer, "test", inertance=fit,
                                 inertance_applied=True)
     assert load_calibration(recorded).inertance_factors == ()
-    assert load_calibration(applied).inertance_factors == factors
+    # the Pn -> P1 group: developed-flow factors, 4/3 and the 0.5 mm gap's (about 6/5)
+    spool = (("spool_holes", 4.0 / 3.0), ("annulus", annulus_energy_factor(
+        buffer.annulus.spool_guide_diameter_m / 2, buffer.annulus.chamber_small_diameter_m / 2)))
+    assert spool[1][1] == pytest.approx(1.2, rel=1e-4)
+    assert load_calibration(applied).inertance_factors == factors + spool
     raw = tomllib.loads(recorded.read_text())
     assert fitted_factors(raw) == factors
     assert raw["inertance"]["cfd_factor"] == fit.factor

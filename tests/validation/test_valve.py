@@ -14,11 +14,13 @@ from flow2d.solver import solve_steady
 from flow2d.valve import ValveGeometry, branch_flows_m3_s, valve_case
 from lumped.errors import GeometryError
 from lumped.passages import (annulus_conductance, annulus_energy_factor,
-                             hagen_poiseuille_resistance)
+                             hagen_poiseuille_resistance, slow_change_inertance)
 from validation.cfd54 import calibration_for, implied_buffer, quasi_steady
-from validation.valve_cfd import (ring_equivalent, valve_geometry, valve_transient)
-from validation.valve_report import (circuit_spool_flow, plate_inertance_bounds,
-                                     slow_change_inertance, valve_checks)
+from lumped.reynolds import LAMINAR_LIMIT_HOLE
+from validation.passage_cfd import unique_times
+from validation.valve_cfd import (START_PASSAGES, START_REYNOLDS_ROUNDOFF, ring_equivalent,
+                                   start_time_s, valve_geometry, valve_transient)
+from validation.valve_report import circuit_spool_flow, plate_inertance_bounds, valve_checks
 
 MU, RHO = 0.031, 890.0
 
@@ -142,11 +144,17 @@ def test_slow_change_inertance_of_parallel_branches():
 def test_spool_branches_share_the_deceleration_like_two_r_i_branches(trace_and_landing):
     """From the CFD's own split at its steady start, two parallel R-I branches (the spool holes'
     Hagen-Poiseuille law, the gap's exact law, developed inertances) predict the spool-hole
-    flow through the march within 3 %; eq. 10's quasi-steady 1/R split is far off."""
+    flow through the march within 3 % and the drop P_n - P_1 at t_max (zero flow: all
+    inertial) within 10 %; eq. 10's quasi-steady 1/R split is far off."""
     trace, landing = trace_and_landing
-    circuit = circuit_spool_flow(trace, MU, RHO)
+    circuit, drop = circuit_spool_flow(trace, MU, RHO)
     cfd = np.array(trace.branch_flows_m3_s["spool_holes"])
     assert np.max(np.abs(cfd[1:] / circuit[1:] - 1.0)) < 0.03
+    assert trace.p_inner_Pa[-1] - trace.p_upper_Pa[-1] == pytest.approx(drop[-1], rel=0.10)
+    # from their slow-change split (a long deceleration) the branches need more: the march's
+    # steady start leaves part of the spool group's inertia out
+    relaxed = circuit_spool_flow(trace, MU, RHO, relaxed=True)[1][-1]
+    assert relaxed < drop[-1] < 0
     # the annular gap (lower inertance) reverses while the spool holes keep flowing
     assert trace.branch_flows_m3_s["annulus"][-1] < 0 < trace.branch_flows_m3_s["spool_holes"][-1]
     assert cfd[-1] > 3.0 * np.interp(trace.time_s[-1], landing.history["time_s"],
@@ -235,3 +243,9 @@ def test_an_earlier_start_carries_more_of_the_decelerating_oil(trace_and_landing
     with pytest.raises(CaseError, match="not laminar"):
         valve_transient(implied_buffer(buffer, raw), landing, t_start_s=0.1315,
                         steps=10, cells_across=4, start="stokes")
+    # the laminar limit itself, found by inverse interpolation, passes the guard's round-off
+    h = unique_times(landing.history)
+    t0 = start_time_s(landing.history, t_max, LAMINAR_LIMIT_HOLE)
+    re0 = max(np.interp(t0, h["time_s"], h[f"re_{n}"]) for n in START_PASSAGES)
+    assert re0 == pytest.approx(LAMINAR_LIMIT_HOLE, rel=1e-6)
+    assert re0 <= LAMINAR_LIMIT_HOLE * (1 + START_REYNOLDS_ROUNDOFF)
