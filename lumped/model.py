@@ -303,7 +303,8 @@ def spool_group_inertance_slopes(plant: Plant, x: float, xh: float) -> tuple[flo
         return 0.0, 0.0, 0.0
     h = INERTANCE_SLOPE_STEP_M
     inertance = spool_group_inertance(plant, x, xh)
-    d_x = (spool_group_inertance(plant, x + h, xh) - spool_group_inertance(plant, x - h, xh)) / (2 * h)
+    d_x = (spool_group_inertance(plant, x + h, xh)
+           - spool_group_inertance(plant, x - h, xh)) / (2 * h)
     d_xh = (spool_group_inertance(plant, x, xh + h) - inertance) / h
     return inertance, d_x, d_xh
 
@@ -479,7 +480,8 @@ def oil_kinetic_energy(plant: Plant, x: float, v: float, xh: float, vh: float) -
     """1/2 I Q_in^2 + 1/2 I_n1 D^2 = 1/2 m_a v^2 + 1/2 I_n1(x, x_h) (A_eff v - A_s v_h)^2: the
     kinetic energy of the oil in the inertial passages, J (0 when the inertance is off)."""
     flow = plant.area_m2 * v - plant.spool_area_m2 * vh
-    return 0.5 * plant.added_mass_kg * v * v + 0.5 * spool_group_inertance(plant, x, xh) * flow * flow
+    return 0.5 * (plant.added_mass_kg * v * v
+                  + spool_group_inertance(plant, x, xh) * flow * flow)
 
 
 def mechanical_energy(plant: Plant, x: float, v: float, xh: float, vh: float) -> float:

@@ -25,8 +25,10 @@ def register(subparsers) -> None:
     parser.add_argument("--inertial", action="store_true",
                         help="also apply the fitted R2 Q|Q| term to the inner-cylinder holes")
     parser.add_argument("--inertance", action="store_true",
-                        help="also apply the oil inertance fitted to the transient CFD of a "
-                             "damping hole ([inertance] <passage>_factor; always recorded)")
+                        help="also apply the oil inertance: the P2 -> Pn holes' fitted to the "
+                             "transient CFD of a damping hole, the Pn -> P1 group's "
+                             "developed-flow factors ([inertance] <passage>_factor; always "
+                             "recorded)")
     parser.add_argument("--tolerance", type=float, default=1e-3, metavar="X",
                         help="relative change of the peak lower-chamber pressure that ends "
                              "the loop (default 0.001)")

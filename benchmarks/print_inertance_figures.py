@@ -1,0 +1,63 @@
+"""The figures of docs/model.md, "Oil inertia (optional)": the 3 m/s landing with the calibrated
+resistances, quasi-steady, with the P2 -> Pn group's fitted inertance, and with both groups
+(the Pn -> P1 group's developed-flow factors), and I_n1 along the stroke.
+
+Run: .venv/bin/python benchmarks/print_inertance_figures.py [--calibration FILE]
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import tomllib
+from pathlib import Path
+
+import lumped
+from lumped.calibration import load_calibration
+from lumped.model import spool_group_inertance, touchdown
+from validation.inertance_fit import fitted_factors, p_lower_at_stroke_max, spool_group_factors
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def landing_row(buffer, calibration, factors) -> dict:
+    """Metrics of one 3 m/s landing with ``factors`` as its inertance factors."""
+    run = lumped.simulate(buffer, calibration=dataclasses.replace(calibration,
+                                                                  inertance_factors=factors))
+    m = run.metrics
+    t, y = run.events["max_stroke"]
+    p2, inertial = p_lower_at_stroke_max(run)
+    return {"t_max_s": t, "stroke_max_mm": 1e3 * y[0],
+            "p_lower_max_MPa": m["p_lower_max_Pa"] / 1e6, "p_lower_t_max_MPa": p2 / 1e6,
+            "inertial_MPa": inertial / 1e6, "force_max_kN": m["force_max_N"] / 1e3,
+            "spool_lift_mm": 1e3 * m["spool_stroke_max_m"],
+            "energy_residual": m["energy_residual"],
+            "touchdown_loss_J": touchdown(run.plant, 3.0)[1],
+            "added_mass_kg": run.plant.added_mass_kg,
+            "I_n1_t_max": spool_group_inertance(run.plant, y[0], y[2])}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--calibration", type=Path, default=ROOT / "data" / "calibration.toml")
+    args = parser.parse_args()
+    buffer = lumped.load_buffer()
+    calibration = load_calibration(args.calibration)
+    raw = tomllib.loads(args.calibration.read_text(encoding="utf-8"))
+    inner = fitted_factors(raw)
+    spool = spool_group_factors(buffer)
+    print("factors:", ", ".join(f"{n} {c:.4f}" for n, c in inner + spool))
+    for name, factors in (("quasi-steady", ()), ("P2 -> Pn group", inner),
+                          ("both groups", inner + spool)):
+        row = landing_row(buffer, calibration, factors)
+        print(f"{name}: " + ", ".join(f"{k} {v:.6g}" for k, v in row.items()))
+    plant = lumped.simulate(buffer, calibration=dataclasses.replace(
+        calibration, inertance_factors=inner + spool), t_end=0.01).plant
+    area = plant.area_m2
+    for x in (0.0, 0.1, 0.15, 0.18, 0.19, 0.2, 0.203):
+        i = spool_group_inertance(plant, x, 0.0)
+        print(f"x = {x:.3f} m: I_n1 = {i:.4g} Pa s2/m3, added mass I_n1 A_eff^2 = "
+              f"{i * area * area:.1f} kg")
+
+
+if __name__ == "__main__":
+    main()
