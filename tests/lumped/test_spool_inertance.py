@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
 import lumped
@@ -167,3 +169,18 @@ def test_calibration_file_with_both_groups(tmp_path, buffer):
     with pytest.raises(lumped.ParameterError, match="spool_holes_factor"):
         load_calibration(path)
     np.testing.assert_equal(plant.annulus_inertance_factor, 1.2)
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(v0=st.floats(1.0, 6.0), mass=st.floats(15000.0, 35000.0),
+       c_spool=st.floats(1.0, 2.0), c_annulus=st.floats(1.0, 2.0))
+def test_landings_with_both_groups_never_give_nan_and_keep_their_energy(buffer, v0, mass,
+                                                                        c_spool, c_annulus):
+    """Over the sweep's range and plausible factors: finite histories, energy kept, or a
+    bottomed-out flag (never a NaN)."""
+    factors = BOTH[:2] + (("spool_holes", c_spool), ("annulus", c_annulus))
+    result = lumped.simulate(buffer, v0=v0, mass=mass,
+                             calibration=Calibration(inertance_factors=factors))
+    numeric = result.history.drop(columns=["spool_mode"]).to_numpy(dtype=float)
+    assert np.all(np.isfinite(numeric))
+    assert result.metrics["energy_residual"] < 1e-4
