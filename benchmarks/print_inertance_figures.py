@@ -13,7 +13,8 @@ from pathlib import Path
 
 import lumped
 from lumped.calibration import load_calibration
-from lumped.model import spool_group_inertance, touchdown
+from lumped.model import (bore_radius, bore_slope, spool_group_branches, spool_group_inertance,
+                          spool_group_pressure, touchdown)
 from validation.inertance_fit import fitted_factors, p_lower_at_stroke_max, spool_group_factors
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -31,9 +32,33 @@ def landing_row(buffer, calibration, factors) -> dict:
             "inertial_MPa": inertial / 1e6, "force_max_kN": m["force_max_N"] / 1e3,
             "spool_lift_mm": 1e3 * m["spool_stroke_max_m"],
             "energy_residual": m["energy_residual"],
-            "touchdown_loss_J": touchdown(run.plant, 3.0)[1],
+            "touchdown_loss_J": touchdown(run.plant, 3.0)[2],
+            "touchdown_spool_speed_m_s": touchdown(run.plant, 3.0)[1],
             "added_mass_kg": run.plant.added_mass_kg,
             "I_n1_t_max": spool_group_inertance(run.plant, y[0], y[2])}
+
+
+def branch_law_spread(run) -> tuple[float, float]:
+    """(largest |p_I|, largest |1/2 phi_a^2 (dI_a/dt) D|) along a landing, Pa: the Pn -> P1
+    group's inertial pressure, and how much it would change if the annulus obeyed
+    I_a Q_a' or d(I_a Q_a)/dt instead of the power-consistent I_a Q_a' + 1/2 (dI_a/dt) Q_a
+    (phi_a: the annulus' share of the flow; docs/model.md, "Oil inertia (optional)")."""
+    plant, h = run.plant, run.history
+    step = 1e-8
+    worst_p, worst_spread = 0.0, 0.0
+    for x, v, xh, vh, a, ah in zip(h["stroke_m"], h["velocity_m_s"], h["spool_travel_m"],
+                                   h["spool_velocity_m_s"], h["acceleration_m_s2"],
+                                   h["spool_acceleration_m_s2"]):
+        bore, length = bore_radius(plant, x), plant.annulus_l0_m + max(xh, 0.0)
+        r_s, _, r_a, i_a = spool_group_branches(plant, bore, length)
+        di_bore = (spool_group_branches(plant, bore + step, length)[3]
+                   - spool_group_branches(plant, bore - step, length)[3]) / (2 * step)
+        rate = di_bore * bore_slope(plant, x) * v + i_a / length * vh
+        flow = plant.area_m2 * v - plant.spool_area_m2 * vh
+        share = r_s / (r_s + r_a)
+        worst_spread = max(worst_spread, abs(0.5 * share * share * rate * flow))
+        worst_p = max(worst_p, abs(spool_group_pressure(plant, x, v, xh, vh, a, ah)))
+    return worst_p, worst_spread
 
 
 def main() -> None:
@@ -50,8 +75,12 @@ def main() -> None:
                           ("both groups", inner + spool)):
         row = landing_row(buffer, calibration, factors)
         print(f"{name}: " + ", ".join(f"{k} {v:.6g}" for k, v in row.items()))
-    plant = lumped.simulate(buffer, calibration=dataclasses.replace(
-        calibration, inertance_factors=inner + spool), t_end=0.01).plant
+    both = lumped.simulate(buffer, calibration=dataclasses.replace(
+        calibration, inertance_factors=inner + spool))
+    worst_p, worst_spread = branch_law_spread(both)
+    print(f"Pn -> P1 inertial pressure: largest |p_I| {worst_p / 1e6:.4f} MPa; the annulus' "
+          f"branch law moves it by at most {worst_spread / 1e6:.4f} MPa")
+    plant = both.plant
     area = plant.area_m2
     for x in (0.0, 0.1, 0.15, 0.18, 0.19, 0.2, 0.203):
         i = spool_group_inertance(plant, x, 0.0)

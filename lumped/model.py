@@ -24,9 +24,9 @@ Optional oil inertia (a calibration's inertance factors, default off), one group
 * Pn -> P1 (spool holes in parallel with the annulus): the two R-I branches in their
   slow-change limit, I_n1(x, x_h) = (R_a^2 I_s + R_s^2 I_a) / (R_s + R_a)^2, on the flow
   D = A_eff v - A_s v_h that the spool's motion leaves to them (the Couette part is left
-  quasi-steady). It depends on the stroke (taper) and the spool travel (annulus length), so the
-  equations are Lagrange's for T_oil = 1/2 I_n1 D^2: a 2 x 2 mass matrix and the velocity terms
-  of a position-dependent inertance.
+  quasi-steady). It depends on the stroke (taper) and the spool travel (annulus length); its
+  inertial pressure I_n1 D' + 1/2 (dI_n1/dt) D (the circuit's, not Lagrange's) acts on both
+  bodies, so the accelerations solve a 2 x 2 mass matrix.
 
 The oil's kinetic energy enters the mechanical energy (docs/model.md, "Oil inertia (optional)").
 
@@ -60,7 +60,7 @@ DAMPERS = ("variable", "fixed")
 INERTANCE_PASSAGES = ("inner_holes", "flow_hole")   # the P2 -> Pn group, driven by Q_in = A v
 SPOOL_INERTANCE_PASSAGES = ("spool_holes", "annulus")  # the Pn -> P1 group, driven by D
 INERTANCE_GROUPS = (INERTANCE_PASSAGES, SPOOL_INERTANCE_PASSAGES)
-INERTANCE_SLOPE_STEP_M = 1.0e-7   # finite-difference step of dI_n1/dx and dI_n1/dx_h, m
+INERTANCE_SLOPE_STEP_M = 1.0e-8   # central-difference step in bore radius and length, m
 
 
 @dataclass(frozen=True)
@@ -276,6 +276,24 @@ def bore_radius(plant: Plant, x: float) -> float:
     return plant.bore_large_m + (plant.bore_small_m - plant.bore_large_m) * s
 
 
+def spool_group_branches(plant: Plant, bore_m: float, length_m: float
+                         ) -> tuple[float, float, float, float]:
+    """(R_s, I_s, R_a, I_a) of the Pn -> P1 group's two branches, the spool holes and the
+    annulus' pressure-driven flow (I_a = c_a rho L / A_ann), for a bore radius and an annulus
+    length in m; Pa s/m^3 and Pa s^2 m^-3."""
+    r_i = plant.guide_radius_m
+    r_annulus = plant.annulus_factor / annulus_conductance_kernel(r_i, bore_m, length_m,
+                                                                  plant.viscosity_Pa_s)
+    i_annulus = passage_inertance_kernel(annulus_flow_area_m2(r_i, bore_m), length_m,
+                                         plant.density_kg_m3, 1.0, plant.annulus_inertance_factor)
+    return (1.0 / plant.g_spool_m3_s_Pa, plant.inertance_spool_holes_kg_m4, r_annulus,
+            i_annulus)
+
+
+def _group_inertance(plant: Plant, bore_m: float, length_m: float) -> float:
+    return slow_change_inertance(*spool_group_branches(plant, bore_m, length_m))
+
+
 def spool_group_inertance(plant: Plant, x: float, xh: float) -> float:
     """I_n1 of the Pn -> P1 group at stroke x and spool travel x_h (m), Pa s^2 m^-3; 0 when off.
 
@@ -286,26 +304,34 @@ def spool_group_inertance(plant: Plant, x: float, xh: float) -> float:
     """
     if plant.annulus_inertance_factor == 0.0:
         return 0.0
-    r_i, r_o = plant.guide_radius_m, bore_radius(plant, x)
-    length = plant.annulus_l0_m + max(xh, 0.0)
-    r_annulus = plant.annulus_factor / annulus_conductance_kernel(r_i, r_o, length,
-                                                                  plant.viscosity_Pa_s)
-    i_annulus = passage_inertance_kernel(annulus_flow_area_m2(r_i, r_o), length,
-                                         plant.density_kg_m3, 1.0, plant.annulus_inertance_factor)
-    return slow_change_inertance(1.0 / plant.g_spool_m3_s_Pa, plant.inertance_spool_holes_kg_m4,
-                                 r_annulus, i_annulus)
+    return _group_inertance(plant, bore_radius(plant, x), plant.annulus_l0_m + max(xh, 0.0))
+
+
+def bore_slope(plant: Plant, x: float) -> float:
+    """dr_o/dx of :func:`bore_radius` (dimensionless): the taper's inside [0, taper_m), 0 beyond
+    (the right-hand derivative at the ends, the direction the compression stroke goes)."""
+    if 0.0 <= x < plant.taper_m:
+        return (plant.bore_small_m - plant.bore_large_m) / plant.taper_m
+    return 0.0
 
 
 def spool_group_inertance_slopes(plant: Plant, x: float, xh: float) -> tuple[float, float, float]:
-    """(I_n1, dI_n1/dx, dI_n1/dx_h) at (x, x_h): Pa s^2 m^-3 and Pa s^2 m^-4; central difference
-    in x, forward in x_h (the spool travel starts at its seat, x_h = 0); zeros when off."""
+    """(I_n1, dI_n1/dx, dI_n1/dx_h) at (x, x_h): Pa s^2 m^-3 and Pa s^2 m^-4; zeros when off.
+
+    I_n1 is smooth in the bore radius and the annulus length; the kinks are those of the
+    taper's ends and of the seat, taken analytically (:func:`bore_slope`; dL/dx_h = 1 from the
+    seat up), so central differences of step INERTANCE_SLOPE_STEP_M never straddle them.
+    """
     if plant.annulus_inertance_factor == 0.0:
         return 0.0, 0.0, 0.0
     h = INERTANCE_SLOPE_STEP_M
-    inertance = spool_group_inertance(plant, x, xh)
-    d_x = (spool_group_inertance(plant, x + h, xh)
-           - spool_group_inertance(plant, x - h, xh)) / (2 * h)
-    d_xh = (spool_group_inertance(plant, x, xh + h) - inertance) / h
+    bore, length = bore_radius(plant, x), plant.annulus_l0_m + max(xh, 0.0)
+    inertance = _group_inertance(plant, bore, length)
+    slope = bore_slope(plant, x)
+    d_x = 0.0 if slope == 0.0 else slope * (_group_inertance(plant, bore + h, length)
+                                            - _group_inertance(plant, bore - h, length)) / (2 * h)
+    d_xh = (_group_inertance(plant, bore, length + h)
+            - _group_inertance(plant, bore, length - h)) / (2 * h)
     return inertance, d_x, d_xh
 
 
@@ -461,19 +487,32 @@ def impact(plant: Plant, x: float, v: float, xh: float, vh: float) -> tuple[floa
     return v + m12 * vh / m11, 0.5 * (m22 - m12 * m12 / m11) * vh * vh
 
 
-def touchdown(plant: Plant, v0: float) -> tuple[float, float]:
-    """Body velocity just after touchdown (m/s) and the energy lost there (J).
+def touchdown(plant: Plant, v0: float) -> tuple[float, float, float]:
+    """Body and spool velocities just after touchdown (m/s) and the energy lost there (J).
 
-    The oil in the passages is at rest when the outer cylinder meets the ground; with an
-    inertance it must take the flow A_eff v at once (the spool on its seat), a perfectly
-    inelastic start that keeps (M + m_h) v0 = M_11(0, 0) v. Without one, (v0, 0) exactly.
+    The oil in the passages is at rest when the outer cylinder meets the ground and,
+    incompressible, must take the flow at once: a perfectly inelastic start. Its impulse acts
+    on the body and on the spool, so both generalized momenta of the bodies moving at v0,
+    ((M + m_h) v0, -m_h v0), are kept, M (v, v_h) = that, unless the spool would then move into
+    its seat (v_h < 0): the seat's impulse then holds it, v_h = 0 and (M + m_h) v0 = M_11 v.
+    Without an inertance, (v0, 0, 0) exactly.
+
+    Returns
+    -------
+    tuple
+        (v, v_h, loss): v_h > 0 means the start's impulse lifts the spool off its seat.
     """
-    m11 = body_mass_matrix(plant, 0.0, 0.0)[0]
+    m11, m12, m22 = body_mass_matrix(plant, 0.0, 0.0)
     m = plant.mass_body_kg + plant.mass_spool_kg
     if m11 == m:
-        return v0, 0.0
-    v = m * v0 / m11
-    return v, 0.5 * m * v0 * v0 - 0.5 * m11 * v * v
+        return v0, 0.0, 0.0
+    p_body, p_spool = m * v0, -plant.mass_spool_kg * v0
+    det = m11 * m22 - m12 * m12
+    v, vh = (m22 * p_body - m12 * p_spool) / det, (m11 * p_spool - m12 * p_body) / det
+    if vh < 0.0:
+        v, vh = p_body / m11, 0.0
+    kinetic = 0.5 * (m11 * v * v + 2.0 * m12 * v * vh + m22 * vh * vh)
+    return v, vh, 0.5 * m * v0 * v0 - kinetic
 
 
 def oil_kinetic_energy(plant: Plant, x: float, v: float, xh: float, vh: float) -> float:

@@ -77,8 +77,8 @@ def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = Non
     _check_inputs(v0, t_end, method, rtol)
     plant = build_plant(buffer, mass_kg=mass, damper=damper, fixed_diameter_m=fixed_diameter_m,
                         calibration=calibration)
-    v_start, loss = touchdown(plant, float(v0))
-    y0 = np.array([0.0, v_start, 0.0, 0.0, loss])
+    v_start, vh_start, loss = touchdown(plant, float(v0))
+    y0 = np.array([0.0, v_start, 0.0, vh_start, loss])
     if method == "RK4":
         t, y, modes, events = _integrate_rk4(plant, y0, t_end)
     else:
@@ -158,6 +158,9 @@ def _next_mode(plant: Plant, y: np.ndarray, event: str) -> tuple[str, np.ndarray
 
 
 def _initial_mode(plant: Plant, y0: np.ndarray) -> str:
+    """Free when the oil's start lifts the spool (v_h > 0) or its seat does not hold it."""
+    if y0[3] > 0.0:
+        return SpoolMode.FREE
     return SpoolMode.SEATED if _contact_reaction(plant, y0, SpoolMode.SEATED) > 0 \
         else SpoolMode.FREE
 

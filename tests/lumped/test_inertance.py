@@ -90,7 +90,8 @@ def test_touchdown_is_a_step_in_velocity_that_keeps_momentum(plant):
     energy lost is the kinetic energy difference (a perfectly inelastic start)."""
     v0 = 3.0
     m, m_a = plant.mass_body_kg + plant.mass_spool_kg, plant.added_mass_kg
-    v, loss = touchdown(plant, v0)
+    v, vh, loss = touchdown(plant, v0)
+    assert vh == 0.0   # the P2 -> Pn oil's start presses the spool into its seat
     assert m * v0 == pytest.approx((m + m_a) * v, rel=1e-14)
     assert loss == pytest.approx(0.5 * m * v0**2 - 0.5 * (m + m_a) * v**2, rel=1e-10)
     v_new, spool_loss = impact(plant, 0.1, 1.0, 0.0, 0.5)   # the spool's stop impact keeps the oil too
@@ -113,7 +114,7 @@ def test_landing_with_inertance_keeps_the_energy_balance(buffer):
 def test_off_by_default(buffer):
     plant = build_plant(buffer)
     assert plant.inertance_inner_kg_m4 == 0.0 and plant.added_mass_kg == 0.0
-    assert touchdown(plant, 3.0) == (3.0, 0.0)
+    assert touchdown(plant, 3.0) == (3.0, 0.0, 0.0)
     state = (0.1, 2.0, 0.01, 0.1)
     net = network(plant, *state)
     assert accelerations(plant, *state, SpoolMode.FREE)[2] is net or \

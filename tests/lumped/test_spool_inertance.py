@@ -12,9 +12,9 @@ from scipy.integrate import solve_ivp
 
 import lumped
 from lumped.calibration import load_calibration
-from lumped.model import (Calibration, SpoolMode, accelerations, build_plant, gas_energy, impact,
-                          mechanical_energy, network, spool_group_inertance,
-                          spool_group_pressure)
+from lumped.model import (Calibration, SpoolMode, accelerations, body_mass_matrix, build_plant,
+                          gas_energy, impact, mechanical_energy, network,
+                          spool_group_inertance, spool_group_pressure, touchdown)
 from lumped.passages import (annulus_conductance_kernel, annulus_flow_area_m2,
                              hagen_poiseuille_kernel, slow_change_inertance, tube_inertance)
 
@@ -70,23 +70,53 @@ def test_changing_split_adds_half_the_inertance_rate():
     assert inertial == pytest.approx(0.5 * rate * flow, rel=0.02)
 
 
-def test_group_inertance_is_the_branches(buffer):
-    """I_n1 at a state from the spool holes' and the annulus' own laws (seated: L = l_h0)."""
-    plant = build_plant(buffer, calibration=Calibration(inertance_factors=SPOOL_ONLY))
-    x = 0.2
-    r_i = buffer.annulus.spool_guide_diameter_m / 2
-    r_o = 0.5 * (buffer.annulus.chamber_large_diameter_m + (
-        buffer.annulus.chamber_small_diameter_m - buffer.annulus.chamber_large_diameter_m)
-        * x / buffer.annulus.taper_length_m)
-    length, mu, rho = buffer.annulus.initial_length_m, buffer.oil.viscosity_Pa_s, \
+def branch_inertance(buffer, x, xh):
+    """I_eff of the spool holes and the annulus from their own laws (Hagen-Poiseuille, exact
+    annulus, developed-flow 4/3 and the SPOOL_ONLY annulus factor 1.2) at stroke x, travel x_h."""
+    ann = buffer.annulus
+    r_i = ann.spool_guide_diameter_m / 2
+    r_o = 0.5 * (ann.chamber_large_diameter_m + (
+        ann.chamber_small_diameter_m - ann.chamber_large_diameter_m) * x / ann.taper_length_m)
+    length, mu, rho = ann.initial_length_m + xh, buffer.oil.viscosity_Pa_s, \
         buffer.oil.density_kg_m3
     holes = buffer.spool_holes
     r_s = hagen_poiseuille_kernel(holes.diameter_m, holes.length_m, mu, holes.count)
     i_s = tube_inertance(holes.diameter_m, holes.length_m, rho, holes.count, 4 / 3)
     r_a = 1.0 / annulus_conductance_kernel(r_i, r_o, length, mu)
     i_a = 1.2 * rho * length / annulus_flow_area_m2(r_i, r_o)
-    expected = (r_a**2 * i_s + r_s**2 * i_a) / (r_s + r_a) ** 2
-    assert spool_group_inertance(plant, x, 0.0) == pytest.approx(expected, rel=1e-10)
+    return (r_a**2 * i_s + r_s**2 * i_a) / (r_s + r_a) ** 2
+
+
+def test_group_inertance_is_the_branches(buffer):
+    """I_n1 at a state from the spool holes' and the annulus' own laws (seated: L = l_h0)."""
+    plant = build_plant(buffer, calibration=Calibration(inertance_factors=SPOOL_ONLY))
+    assert spool_group_inertance(plant, 0.2, 0.0) == pytest.approx(
+        branch_inertance(buffer, 0.2, 0.0), rel=1e-10)
+    assert spool_group_inertance(plant, 0.15, 0.004) == pytest.approx(
+        branch_inertance(buffer, 0.15, 0.004), rel=1e-10)
+
+
+@pytest.mark.parametrize("mode, state", [
+    (SpoolMode.SEATED, (0.19, 0.8, 0.0, 0.0)),
+    (SpoolMode.FREE, (0.15, 1.2, 0.004, 0.3)),
+])
+def test_inertial_pressure_on_the_spool_is_the_circuits(buffer, mode, state):
+    """Pn's inertial part is the circuit's I_eff D' + 1/2 (dI_eff/dt) D (not Lagrange's
+    (dI_eff/dt) D, which the power balance alone cannot tell apart): here from the branches'
+    own laws and central differences of the test's own I_eff."""
+    plant = build_plant(buffer, calibration=Calibration(inertance_factors=SPOOL_ONLY))
+    x, v, xh, vh = state
+    a, ah, net, _ = accelerations(plant, x, v, xh, vh, mode)
+    h = 1e-6
+    i_x = (branch_inertance(buffer, x + h, xh) - branch_inertance(buffer, x - h, xh)) / (2 * h)
+    i_xh = (branch_inertance(buffer, x, xh + h) - branch_inertance(buffer, x, xh - h)) / (2 * h)
+    area, a_s = plant.area_m2, plant.spool_area_m2
+    flow = area * v - a_s * vh
+    expected = branch_inertance(buffer, x, xh) * (area * a - a_s * ah) \
+        + 0.5 * (i_x * v + i_xh * vh) * flow
+    half = 0.5 * (i_x * v + i_xh * vh) * flow
+    assert abs(half) > 0.05 * abs(expected)     # the term matters at these states
+    assert net[1] - network(plant, *state)[1] == pytest.approx(expected, rel=1e-5)
     assert build_plant(buffer).annulus_inertance_factor == 0.0
     assert spool_group_inertance(build_plant(buffer), x, 0.0) == 0.0
 
@@ -138,6 +168,26 @@ def test_spool_impact_keeps_the_generalized_momentum(buffer):
     a, a_s, m_h = plant.area_m2, plant.spool_area_m2, plant.mass_spool_kg
     m11 = plant.mass_body_kg + m_h + plant.added_mass_kg + i * a * a
     assert m11 * v_new == pytest.approx(m11 * v - (m_h + i * a * a_s) * vh, rel=1e-12)
+
+
+def test_touchdown_keeps_both_momenta_when_the_oil_lifts_the_spool(buffer):
+    """The oil's impulsive start pushes on the spool too: with the Pn -> P1 group on, the
+    bodies' generalized momenta at v0, ((M + m_h) v0, -m_h v0), are kept and the spool leaves
+    its seat (v_h > 0); the loss is the kinetic energy before minus after."""
+    plant = build_plant(buffer, calibration=Calibration(inertance_factors=BOTH))
+    v0 = 3.0
+    v, vh, loss = touchdown(plant, v0)
+    m11, m12, m22 = body_mass_matrix(plant, 0.0, 0.0)
+    m, m_h = plant.mass_body_kg + plant.mass_spool_kg, plant.mass_spool_kg
+    assert vh > 0
+    assert m11 * v + m12 * vh == pytest.approx(m * v0, rel=1e-12)
+    assert m12 * v + m22 * vh == pytest.approx(-m_h * v0, rel=1e-9)
+    assert loss == pytest.approx(0.5 * m * v0**2 - mechanical_energy(plant, 0.0, v, 0.0, vh)
+                                 + mechanical_energy(plant, 0.0, 0.0, 0.0, 0.0), rel=1e-9)
+    assert loss > 0
+    result = lumped.simulate(buffer, calibration=Calibration(inertance_factors=BOTH))
+    assert result.history["spool_mode"].iloc[0] == SpoolMode.FREE
+    assert result.history["spool_velocity_m_s"].iloc[0] == pytest.approx(vh)
 
 
 def test_landing_with_both_groups(buffer):
