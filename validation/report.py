@@ -33,6 +33,8 @@ from validation.report_sections import (assumptions_section, buffer_section,
 from validation.report_solver import solver_section
 from validation.regression import regression_section
 
+NO_CALIBRATION_LABEL = ("none given: the landings are Hagen-Poiseuille; section cfd54 uses "
+                        "data/calibration.toml")
 STAGES = (
     ("buffer", buffer_section),
     ("reproduction", reproduction_section),
@@ -90,7 +92,8 @@ def build_report(figure_dir: Path, quick: bool = False, params: str | Path | Non
         timings.append(StageTiming(key, time.perf_counter() - t0))
         _progress(i, total, key, timings[-1].seconds, stream)
     options = {"quick": quick, "params": buffer.path, "params_sha256": file_sha256(buffer.path),
-               "calibration": str(calibration or ""), "project_version": project_version()}
+               "calibration": str(calibration) if calibration else NO_CALIBRATION_LABEL,
+               "project_version": project_version()}
     return Report(tuple(ctx.earlier.values()), options, tuple(timings))
 
 
