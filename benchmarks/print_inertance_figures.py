@@ -34,6 +34,10 @@ def landing_row(buffer, calibration, factors) -> dict:
             "energy_residual": m["energy_residual"],
             "touchdown_loss_J": touchdown(run.plant, 3.0)[2],
             "touchdown_spool_speed_m_s": touchdown(run.plant, 3.0)[1],
+            "touchdown_lift_mm": 1e3 * float(
+                run.history.loc[run.history["time_s"] < 0.01, "spool_travel_m"].max()),
+            "first_seat_s": run.events["spool_seats"][0] if "spool_seats" in run.events
+            else float("nan"),
             "added_mass_kg": run.plant.added_mass_kg,
             "I_n1_t_max": spool_group_inertance(run.plant, y[0], y[2])}
 
