@@ -399,7 +399,7 @@ def _valve_parts(r: Cfd54Result, ctx) -> tuple[tuple, tuple, tuple, tuple]:
                     "(CFD against the lumped model)", frame),)
     checks = valve_checks(r.valve, r.inertial, r.paper_Pa, PAPER_SOURCE, r.landing.history,
                           mu, rho, r.valve_early)
-    return figures, tables, checks, (valve_paragraph(r.valve, r.inertial),)
+    return figures, tables, checks, (valve_paragraph(r.valve, r.inertial, mu, rho),)
 
 
 def _paragraphs(r: Cfd54Result) -> tuple[str, ...]:

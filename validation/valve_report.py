@@ -316,9 +316,11 @@ def _dynamic_part_check(trace, inertial, rate, dp_plate, rho):
              f"{100 * AGREEMENT_TOLERANCE * inertial.p_lower_Pa / abs(part):.0f} % of this part")
 
 
-def valve_paragraph(trace: ValveTrace, inertial) -> str:
+def valve_paragraph(trace: ValveTrace, inertial, viscosity_Pa_s: float, rho: float) -> str:
     """What the one-piece valve is and what it gave (for the section's text)."""
     g = trace.geometry
+    tau = circulation_time_s(trace, viscosity_Pa_s, rho)
+    march = trace.time_s[-1] - trace.time_s[0]
     ring, spool = g.inner_ring, g.spool_ring
     p2 = trace.p_lower_Pa[-1]
     against = (f", {100 * (p2 / inertial.p_lower_Pa - 1):+.2f} % from the lumped model with "
@@ -345,10 +347,10 @@ def valve_paragraph(trace: ValveTrace, inertial) -> str:
         "the lumped gas pressure, the 1 % check mainly tests the stroke; the CFD's part itself "
         "is set against the lumped inertance laws in cfd54.valve_dynamic_part. The march starts "
         "from a steady state and so discards the deceleration before it: the spool group's "
-        "circulation forgets its start in about 1.8 ms, the march is 0.12 ms long, and the "
-        "lumped model, whose P_n -> P_1 group is in its slow-change limit, assumes a long "
-        "deceleration. The march started from the Stokes field at the laminar limit, 1.2 ms "
-        "before t_max, carries most of it (full report only, gating: "
+        f"circulation forgets its start in {1e3 * tau:.2g} ms, the march is "
+        f"{1e3 * march:.2g} ms long, and the lumped model, whose P_n -> P_1 group is in its "
+        "slow-change limit, assumes a long deceleration. The march started from the Stokes "
+        "field at the laminar limit carries more of it (full report only, gating: "
         "cfd54.valve_early_start_vs_inertial_lumped). At its steady start the jet "
         "of the damping-hole slot feeds the coaxial spool-hole slot 10 mm above it, so the "
         "annular gap carries less than eq. 10's share; the coaxial rings are the "
