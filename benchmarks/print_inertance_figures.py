@@ -13,8 +13,8 @@ from pathlib import Path
 
 import lumped
 from lumped.calibration import load_calibration
-from lumped.model import (bore_radius, bore_slope, spool_group_branches, spool_group_inertance,
-                          spool_group_pressure, touchdown)
+from lumped.model import (accelerations, bore_radius, bore_slope, network, spool_group_branches,
+                          spool_group_inertance, touchdown)
 from validation.inertance_fit import fitted_factors, p_lower_at_stroke_max, spool_group_factors
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -50,9 +50,8 @@ def branch_law_spread(run) -> tuple[float, float]:
     plant, h = run.plant, run.history
     step = 1e-8
     worst_p, worst_spread = 0.0, 0.0
-    for x, v, xh, vh, a, ah in zip(h["stroke_m"], h["velocity_m_s"], h["spool_travel_m"],
-                                   h["spool_velocity_m_s"], h["acceleration_m_s2"],
-                                   h["spool_acceleration_m_s2"]):
+    for x, v, xh, vh, mode in zip(h["stroke_m"], h["velocity_m_s"], h["spool_travel_m"],
+                                  h["spool_velocity_m_s"], h["spool_mode"]):
         bore, length = bore_radius(plant, x), plant.annulus_l0_m + max(xh, 0.0)
         r_s, _, r_a, i_a = spool_group_branches(plant, bore, length)
         di_bore = (spool_group_branches(plant, bore + step, length)[3]
@@ -61,7 +60,8 @@ def branch_law_spread(run) -> tuple[float, float]:
         flow = plant.area_m2 * v - plant.spool_area_m2 * vh
         share = r_s / (r_s + r_a)
         worst_spread = max(worst_spread, abs(0.5 * share * share * rate * flow))
-        worst_p = max(worst_p, abs(spool_group_pressure(plant, x, v, xh, vh, a, ah)))
+        inertial = accelerations(plant, x, v, xh, vh, mode)[2][1] - network(plant, x, v, xh, vh)[1]
+        worst_p = max(worst_p, abs(inertial))
     return worst_p, worst_spread
 
 

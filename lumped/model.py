@@ -154,6 +154,7 @@ def build_plant(buffer: BufferParameters, mass_kg: float | None = None, damper: 
     if not math.isfinite(mass) or mass <= 0.0:
         raise ParameterError(f"mass must be positive, got {mass_kg!r}")
     calibration = calibration or Calibration()
+    require_whole_inertance_group(name for name, _ in calibration.inertance_factors)
     oil, ann = buffer.oil, buffer.annulus
     large, small = ann.chamber_large_diameter_m, ann.chamber_small_diameter_m
     if damper == "fixed":
@@ -214,8 +215,6 @@ def inner_inertance(buffer: BufferParameters, calibration: Calibration) -> float
         Only some of the group's passages have a factor.
     """
     factors = [calibration.inertance_factor(n) for n in INERTANCE_PASSAGES]
-    require_whole_inertance_group([n for n, c in zip(INERTANCE_PASSAGES, factors)
-                                   if c is not None])
     if all(c is None for c in factors):
         return 0.0
     rho, length = buffer.oil.density_kg_m3, buffer.inner_holes.length_m
@@ -229,8 +228,6 @@ def _spool_group_inertance_constants(buffer: BufferParameters, calibration: Cali
     (Pa s^2 m^-3) and the annulus' factor c_a (its I_a = c_a rho L / A_ann follows the state);
     zeros when off."""
     factors = [calibration.inertance_factor(n) for n in SPOOL_INERTANCE_PASSAGES]
-    require_whole_inertance_group([n for n, c in zip(SPOOL_INERTANCE_PASSAGES, factors)
-                                   if c is not None])
     if all(c is None for c in factors):
         return {}
     holes = buffer.spool_holes
@@ -406,7 +403,8 @@ def accelerations(plant: Plant, x: float, v: float, xh: float, vh: float,
 
     With an oil inertance the network's pressures are raised by their inertial parts: P2 by
     I A_eff x'' of the P2 -> Pn group, P2 and Pn by the Pn -> P1 group's
-    p_I = I_n1 D' + 1/2 (dI_n1/dt) D, D = A_eff v - A_s v_h (:func:`spool_group_pressure`).
+    p_I = I_n1 D' + 1/2 (dI_n1/dt) D, D = A_eff v - A_s v_h (the slow-change limit of the
+    two R-I branches whose shares change with the state; p_I D = d/dt (1/2 I_n1 D^2)).
     Both act on the bodies, P2 on A_eff and Pn on A_s, so the accelerations solve a 2 x 2
     mass matrix (:func:`body_mass_matrix`) and the oil stores 1/2 m_a v^2 + 1/2 I_n1 D^2.
     """
@@ -420,28 +418,13 @@ def accelerations(plant: Plant, x: float, v: float, xh: float, vh: float,
     f_spool = spool_free_force(plant, net, xh) + half_rate * a_s
     m11, m12, m22 = _mass_matrix(plant, inertia)
     if mode == SpoolMode.FREE:
-        det = m11 * m22 - m12 * m12
-        a, ah, reaction = (f_body * m22 - m12 * f_spool) / det, \
-            (m11 * f_spool - m12 * f_body) / det, 0.0
+        (a, ah), reaction = _solve_mass_matrix((m11, m12, m22), f_body, f_spool), 0.0
     else:
         a, ah = f_body / m11, 0.0
         push = m12 * a - f_spool       # the stop's force on the spool along x_h (up positive)
         reaction = push if mode == SpoolMode.SEATED else -push
     return a, ah, _with_inertia(plant, net, a, inertia * (area * a - a_s * ah) + half_rate), \
         reaction
-
-
-def spool_group_pressure(plant: Plant, x: float, v: float, xh: float, vh: float, a: float,
-                         ah: float) -> float:
-    """Inertial pressure of the Pn -> P1 group, p_I = I_n1 D' + 1/2 (dI_n1/dt) D, Pa.
-
-    It is the slow-change limit of two parallel R-I branches whose shares of the flow change
-    with the state (docs/model.md); p_I D = d/dt (1/2 I_n1 D^2) exactly.
-    """
-    inertia, slope_x, slope_xh = spool_group_inertance_slopes(plant, x, xh)
-    area, a_s = plant.area_m2, plant.spool_area_m2
-    flow = area * v - a_s * vh
-    return inertia * (area * a - a_s * ah) + 0.5 * (slope_x * v + slope_xh * vh) * flow
 
 
 def _with_inertia(plant: Plant, net: tuple, a: float, group_dp: float) -> tuple:
@@ -471,6 +454,14 @@ def body_mass_matrix(plant: Plant, x: float, xh: float) -> tuple[float, float, f
     """(M_11, M_12, M_22) of the kinetic energy in (v, v_h), kg: bodies, the P2 -> Pn oil's
     added mass and the Pn -> P1 group's I_n1 (x, x_h) on D = A_eff v - A_s v_h."""
     return _mass_matrix(plant, spool_group_inertance(plant, x, xh))
+
+
+def _solve_mass_matrix(matrix: tuple[float, float, float], b1: float, b2: float
+                       ) -> tuple[float, float]:
+    """Solve [[M_11, M_12], [M_12, M_22]] (u, u_h) = (b1, b2) (Cramer's rule)."""
+    m11, m12, m22 = matrix
+    det = m11 * m22 - m12 * m12
+    return (m22 * b1 - m12 * b2) / det, (m11 * b2 - m12 * b1) / det
 
 
 def _mass_matrix(plant: Plant, inertia: float) -> tuple[float, float, float]:
@@ -507,12 +498,10 @@ def touchdown(plant: Plant, v0: float) -> tuple[float, float, float]:
     if m11 == m:
         return v0, 0.0, 0.0
     p_body, p_spool = m * v0, -plant.mass_spool_kg * v0
-    det = m11 * m22 - m12 * m12
-    v, vh = (m22 * p_body - m12 * p_spool) / det, (m11 * p_spool - m12 * p_body) / det
+    v, vh = _solve_mass_matrix((m11, m12, m22), p_body, p_spool)
     if vh < 0.0:
         v, vh = p_body / m11, 0.0
-    kinetic = 0.5 * (m11 * v * v + 2.0 * m12 * v * vh + m22 * vh * vh)
-    return v, vh, 0.5 * m * v0 * v0 - kinetic
+    return v, vh, 0.5 * m * v0 * v0 - kinetic_energy(plant, 0.0, v, 0.0, vh)
 
 
 def oil_kinetic_energy(plant: Plant, x: float, v: float, xh: float, vh: float) -> float:
@@ -523,14 +512,20 @@ def oil_kinetic_energy(plant: Plant, x: float, v: float, xh: float, vh: float) -
                   + spool_group_inertance(plant, x, xh) * flow * flow)
 
 
+def kinetic_energy(plant: Plant, x: float, v: float, xh: float, vh: float) -> float:
+    """Kinetic energy of the bodies and of the oil in the passages, J (= 1/2 q'^T M q' with
+    :func:`body_mass_matrix`)."""
+    m, m_h = plant.mass_body_kg, plant.mass_spool_kg
+    return 0.5 * m * v * v + 0.5 * m_h * (v - vh) ** 2 + oil_kinetic_energy(plant, x, v, xh, vh)
+
+
 def mechanical_energy(plant: Plant, x: float, v: float, xh: float, vh: float) -> float:
     """Kinetic (bodies and the oil in the passages) + spring + stop energy minus the gravity
     potential released, in J."""
     m, m_h, g = plant.mass_body_kg, plant.mass_spool_kg, plant.gravity_m_s2
-    kinetic = 0.5 * m * v * v + 0.5 * m_h * (v - vh) ** 2 + oil_kinetic_energy(plant, x, v, xh, vh)
     potential = -(m + m_h) * g * x + m_h * g * xh
     spring = 0.5 * plant.spring_N_m * (plant.preload_m + xh) ** 2
-    return kinetic + potential + spring
+    return kinetic_energy(plant, x, v, xh, vh) + potential + spring
 
 
 def gas_energy(plant: Plant, x: float) -> float:

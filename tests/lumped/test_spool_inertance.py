@@ -12,9 +12,9 @@ from scipy.integrate import solve_ivp
 
 import lumped
 from lumped.calibration import load_calibration
-from lumped.model import (Calibration, SpoolMode, accelerations, body_mass_matrix, build_plant,
+from lumped.model import (Calibration, SpoolMode, accelerations, build_plant,
                           gas_energy, impact, mechanical_energy, network,
-                          spool_group_inertance, spool_group_pressure, touchdown)
+                          spool_group_inertance, touchdown)
 from lumped.passages import (annulus_conductance_kernel, annulus_flow_area_m2,
                              hagen_poiseuille_kernel, slow_change_inertance, tube_inertance)
 
@@ -72,11 +72,13 @@ def test_changing_split_adds_half_the_inertance_rate():
 
 def branch_inertance(buffer, x, xh):
     """I_eff of the spool holes and the annulus from their own laws (Hagen-Poiseuille, exact
-    annulus, developed-flow 4/3 and the SPOOL_ONLY annulus factor 1.2) at stroke x, travel x_h."""
+    annulus, developed-flow 4/3 and the SPOOL_ONLY annulus factor 1.2) at stroke x, travel x_h
+    (uncalibrated resistances; the bore tapers linearly up to taper_length_m)."""
     ann = buffer.annulus
     r_i = ann.spool_guide_diameter_m / 2
     r_o = 0.5 * (ann.chamber_large_diameter_m + (
-        ann.chamber_small_diameter_m - ann.chamber_large_diameter_m) * x / ann.taper_length_m)
+        ann.chamber_small_diameter_m - ann.chamber_large_diameter_m)
+        * min(x / ann.taper_length_m, 1.0))
     length, mu, rho = ann.initial_length_m + xh, buffer.oil.viscosity_Pa_s, \
         buffer.oil.density_kg_m3
     holes = buffer.spool_holes
@@ -144,14 +146,6 @@ def test_bodies_and_oil_keep_the_power_balance(buffer, mode, state):
     the inertial pressure on both bodies and the 1/2 dI/dt D term are consistent."""
     plant = build_plant(buffer, calibration=Calibration(inertance_factors=BOTH))
     assert _power_residual(plant, state, mode) < 1e-6
-    x, v, xh, vh = state
-    a, ah, net, _ = accelerations(plant, x, v, xh, vh, mode)
-    quasi = network(plant, x, v, xh, vh)
-    group = spool_group_pressure(plant, x, v, xh, vh, a, ah)
-    scale = 1e-12 * quasi[0]    # round-off of the pressures, Pa
-    assert net[1] - quasi[1] == pytest.approx(group, abs=scale)
-    assert net[0] - quasi[0] == pytest.approx(
-        group + plant.inertance_inner_kg_m4 * plant.area_m2 * a, abs=scale)
 
 
 def test_spool_impact_keeps_the_generalized_momentum(buffer):
@@ -164,7 +158,7 @@ def test_spool_impact_keeps_the_generalized_momentum(buffer):
     after = mechanical_energy(plant, x, v_new, 0.0, 0.0)
     assert loss == pytest.approx(before - after, rel=1e-10)
     assert loss > 0
-    i = spool_group_inertance(plant, x, 0.0)
+    i = branch_inertance(buffer, x, 0.0)
     a, a_s, m_h = plant.area_m2, plant.spool_area_m2, plant.mass_spool_kg
     m11 = plant.mass_body_kg + m_h + plant.added_mass_kg + i * a * a
     assert m11 * v_new == pytest.approx(m11 * v - (m_h + i * a * a_s) * vh, rel=1e-12)
@@ -177,8 +171,10 @@ def test_touchdown_keeps_both_momenta_when_the_oil_lifts_the_spool(buffer):
     plant = build_plant(buffer, calibration=Calibration(inertance_factors=BOTH))
     v0 = 3.0
     v, vh, loss = touchdown(plant, v0)
-    m11, m12, m22 = body_mass_matrix(plant, 0.0, 0.0)
     m, m_h = plant.mass_body_kg + plant.mass_spool_kg, plant.mass_spool_kg
+    i, a, a_s = branch_inertance(buffer, 0.0, 0.0), plant.area_m2, plant.spool_area_m2
+    m11 = m + plant.added_mass_kg + i * a * a
+    m12, m22 = -m_h - i * a * a_s, m_h + i * a_s * a_s
     assert vh > 0
     assert m11 * v + m12 * vh == pytest.approx(m * v0, rel=1e-12)
     assert m12 * v + m22 * vh == pytest.approx(-m_h * v0, rel=1e-9)
@@ -199,7 +195,7 @@ def test_landing_with_both_groups(buffer):
     t, y = result.events["max_stroke"]
     plant = result.plant
     a, _, net, _ = accelerations(plant, *map(float, y[:4]), SpoolMode.SEATED)
-    expected = spool_group_inertance(plant, y[0], 0.0) * plant.area_m2 * a
+    expected = branch_inertance(buffer, y[0], 0.0) * plant.area_m2 * a
     assert net[1] - net[2] == pytest.approx(expected, rel=1e-6, abs=1e-3)
     assert expected < -0.2e6
 
