@@ -6,9 +6,11 @@ Run:  .venv/bin/python benchmarks/bench_cfd.py [--repeats 3] [--repeats-calibrat
 Times, each in a fresh process writing into a temporary folder:
 
 1. the lumped-driven transients: the moving-mesh annulus on the default meshes over
-   validation.annulus_ale.DEFAULT_WINDOW_S, the inner-hole transient of the report
-   (docs/flow2d.md), and the one-piece damping valve over the report's window (from where
-   the holes' lumped Re falls to 200 to the maximum compression);
+   validation.annulus_ale.DEFAULT_WINDOW_S, the inner-hole transient of the report (its window
+   and 12 steps, docs/flow2d.md), and the one-piece damping valve over the report's window
+   (from where the holes' lumped Re falls to 200 to the maximum compression), both on the
+   landing the command drives without --calibration (the report's is the calibrated one, a
+   fraction of a millisecond apart);
 2. the quasi-steady window at the paper's default window 0.10-0.15 s for every passage of
    flow2d.passages.PASSAGE_NAMES (instants with Re > 300 are reported "not solved");
 3. the calibration loop ``hpbuffer calibrate`` (default meshes, not --quick).
@@ -36,8 +38,6 @@ from validation.annulus_ale import DEFAULT_WINDOW_S
 WINDOW_LIMIT_S = 300.0
 CALIBRATE_LIMIT_S = 900.0
 PAPER_WINDOW_S = (0.10, 0.15)
-HOLE_TRANSIENT = ("--passage", "inner_holes", "--window", "0.13290", "0.13316",
-                  "--transient", "--steps", "6")
 
 
 def _hpbuffer() -> list[str]:
@@ -46,9 +46,27 @@ def _hpbuffer() -> list[str]:
     return [str(script)] if script.exists() else [sys.executable, "-m", "validation.cli"]
 
 
+def _hole_transient() -> tuple[str, ...]:
+    """The report's damping-hole transient (validation.cfd54.inner_group_transient) on the
+    landing `hpbuffer cfd` drives without --calibration: from lumped Re =
+    validation.passage_transient.TRANSIENT_START_REYNOLDS to t_max + TRANSIENT_END_AFTER_S,
+    in HOLE_TRANSIENT_STEPS steps."""
+    import lumped
+    from validation.cfd54 import HOLE_TRANSIENT_STEPS, TRANSIENT_END_AFTER_S
+    from validation.passage_transient import TRANSIENT_START_REYNOLDS, transient_start_s
+
+    landing = lumped.simulate(lumped.load_buffer())
+    t_max = float(landing.events["max_stroke"][0])
+    t0 = transient_start_s(landing.history, "inner_holes", t_max, TRANSIENT_START_REYNOLDS)
+    return ("--passage", "inner_holes", "--window", f"{t0:.6f}",
+            f"{t_max + TRANSIENT_END_AFTER_S:.6f}", "--transient", "--steps",
+            str(HOLE_TRANSIENT_STEPS))
+
+
 def _valve_window() -> tuple[str, str]:
-    """The one-piece valve's default window of the report: from where the holes' lumped Re falls
-    to validation.valve_cfd.TRANSIENT_START_REYNOLDS to the maximum compression (rounded down to
+    """The one-piece valve's window of the report, on the landing `hpbuffer cfd` drives without
+    --calibration: from where the holes' lumped Re falls to
+    validation.valve_cfd.TRANSIENT_START_REYNOLDS to the maximum compression (rounded down to
     the microsecond, so that it does not pass t_max)."""
     import math
 
@@ -100,7 +118,7 @@ def main() -> None:
         ("annulus transient (moving mesh, default meshes)",
          ["cfd", "--passage", "annulus", "--window", t0, t1, "--transient"], "cfd",
          args.repeats, WINDOW_LIMIT_S),
-        ("inner_holes transient (report)", ["cfd", *HOLE_TRANSIENT], "cfd",
+        ("inner_holes transient (report)", ["cfd", *_hole_transient()], "cfd",
          args.repeats, WINDOW_LIMIT_S),
     ]
     v0, v1 = _valve_window()

@@ -15,7 +15,8 @@ import lumped
 from lumped.calibration import load_calibration
 from lumped.model import (accelerations, bore_radius, bore_slope, network, spool_group_branches,
                           spool_group_inertance, touchdown)
-from validation.inertance_fit import fitted_factors, p_lower_at_stroke_max, spool_group_factors
+from validation.inertance_fit import (applied_inertance_factors, fitted_factors,
+                                     p_lower_at_stroke_max)
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -27,13 +28,14 @@ def landing_row(buffer, calibration, factors) -> dict:
     m = run.metrics
     t, y = run.events["max_stroke"]
     p2, inertial = p_lower_at_stroke_max(run)
+    _, touchdown_spool_speed, touchdown_loss = touchdown(run.plant, 3.0)
     return {"t_max_s": t, "stroke_max_mm": 1e3 * y[0],
             "p_lower_max_MPa": m["p_lower_max_Pa"] / 1e6, "p_lower_t_max_MPa": p2 / 1e6,
             "inertial_MPa": inertial / 1e6, "force_max_kN": m["force_max_N"] / 1e3,
             "spool_lift_mm": 1e3 * m["spool_stroke_max_m"],
             "energy_residual": m["energy_residual"],
-            "touchdown_loss_J": touchdown(run.plant, 3.0)[2],
-            "touchdown_spool_speed_m_s": touchdown(run.plant, 3.0)[1],
+            "touchdown_loss_J": touchdown_loss,
+            "touchdown_spool_speed_m_s": touchdown_spool_speed,
             "touchdown_lift_mm": 1e3 * float(
                 run.history.loc[run.history["time_s"] < 0.01, "spool_travel_m"].max()),
             "first_seat_s": run.events["spool_seats"][0] if "spool_seats" in run.events
@@ -72,15 +74,14 @@ def main() -> None:
     buffer = lumped.load_buffer()
     calibration = load_calibration(args.calibration)
     raw = tomllib.loads(args.calibration.read_text(encoding="utf-8"))
-    inner = fitted_factors(raw)
-    spool = spool_group_factors(buffer)
-    print("factors:", ", ".join(f"{n} {c:.4f}" for n, c in inner + spool))
+    inner, both_factors = fitted_factors(raw), applied_inertance_factors(buffer, raw)
+    print("factors:", ", ".join(f"{n} {c:.4f}" for n, c in both_factors))
     for name, factors in (("quasi-steady", ()), ("P2 -> Pn group", inner),
-                          ("both groups", inner + spool)):
+                          ("both groups", both_factors)):
         row = landing_row(buffer, calibration, factors)
         print(f"{name}: " + ", ".join(f"{k} {v:.6g}" for k, v in row.items()))
     both = lumped.simulate(buffer, calibration=dataclasses.replace(
-        calibration, inertance_factors=inner + spool))
+        calibration, inertance_factors=both_factors))
     worst_p, worst_spread = branch_law_spread(both)
     print(f"Pn -> P1 inertial pressure: largest |p_I| {worst_p / 1e6:.4f} MPa; the annulus' "
           f"branch law moves it by at most {worst_spread / 1e6:.4f} MPa")

@@ -49,10 +49,9 @@ from dataclasses import dataclass
 from lumped.errors import GeometryError, ParameterError
 from lumped.gas import polytropic_energy
 from lumped.parameters import BufferParameters
-from lumped.passages import (annulus_conductance_kernel, annulus_flow_area_m2,
+from lumped.passages import (annulus_conductance_kernel, annulus_inertance_kernel,
                              annulus_inner_wall_force_kernel, couette_flow_rate_kernel,
-                             hagen_poiseuille_kernel, parallel_inertance,
-                             passage_inertance_kernel, slow_change_inertance,
+                             hagen_poiseuille_kernel, parallel_inertance, slow_change_inertance,
                              tube_inertance_kernel)
 
 PASSAGES = ("inner_holes", "flow_hole", "spool_holes", "annulus", "one_way_valve")
@@ -281,8 +280,8 @@ def spool_group_branches(plant: Plant, bore_m: float, length_m: float
     r_i = plant.guide_radius_m
     r_annulus = plant.annulus_factor / annulus_conductance_kernel(r_i, bore_m, length_m,
                                                                   plant.viscosity_Pa_s)
-    i_annulus = passage_inertance_kernel(annulus_flow_area_m2(r_i, bore_m), length_m,
-                                         plant.density_kg_m3, 1.0, plant.annulus_inertance_factor)
+    i_annulus = annulus_inertance_kernel(r_i, bore_m, length_m, plant.density_kg_m3,
+                                         plant.annulus_inertance_factor)
     return (1.0 / plant.g_spool_m3_s_Pa, plant.inertance_spool_holes_kg_m4, r_annulus,
             i_annulus)
 

@@ -171,6 +171,13 @@ def annulus_flow_area_m2(r_i: float, r_o: float) -> float:
     return math.pi * (r_o * r_o - r_i * r_i)
 
 
+def annulus_inertance_kernel(r_i: float, r_o: float, length: float, rho: float,
+                             factor: float = 1.0) -> float:
+    """Inertance c rho L / (pi (r_o^2 - r_i^2)) of an annular gap, Pa s^2 m^-3 (unchecked, SI;
+    c = 1 plug flow, :func:`annulus_energy_factor` for the developed profile)."""
+    return passage_inertance_kernel(annulus_flow_area_m2(r_i, r_o), length, rho, 1.0, factor)
+
+
 def annulus_energy_factor(inner_radius_m: float, outer_radius_m: float) -> float:
     """Kinetic-energy factor c of the developed annulus profile: I = c rho L / A.
 

@@ -74,6 +74,7 @@ class Cfd54Result:
     valve: ValveTrace | None = field(default=None, repr=False)
     valve_error: str = ""
     valve_early: ValveTrace | None = field(default=None, repr=False)
+    valve_early_error: str = ""
 
     @property
     def transient_estimate_p_lower_Pa(self) -> float:
@@ -164,7 +165,7 @@ def group_inertial_dp(states: dict[str, InstantState], names, rho: float) -> flo
         s.geometry.flow_area_m2, s.geometry.length_m, rho, s.geometry.count) for s in carrying))
 
 
-TRANSIENT_STEPS = 12
+HOLE_TRANSIENT_STEPS = 12
 QUICK_TRANSIENT_CELLS = 6
 TRANSIENT_END_AFTER_S = 1.0e-4
 
@@ -177,7 +178,7 @@ def inner_group_transient(buffer, landing, states, cells_per_radius: int | None)
     geometry = states["inner_holes"].geometry
     t0 = transient_start_s(landing.history, "inner_holes", t_max, TRANSIENT_START_REYNOLDS)
     t1 = t_max + TRANSIENT_END_AFTER_S
-    trace = hole_transient(geometry, landing.history, t0, t1, (t1 - t0) / TRANSIENT_STEPS,
+    trace = hole_transient(geometry, landing.history, t0, t1, (t1 - t0) / HOLE_TRANSIENT_STEPS,
                            buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3, cells_per_radius)
     rho = buffer.oil.density_kg_m3
     scale = group_inertial_dp(states, UPSTREAM_GROUP, rho) / inertial_pressure_Pa(
@@ -217,22 +218,25 @@ def compute_cfd54(buffer, calibration_path: Path | None = None, refine: int = 0,
                 if transient else None)
     valve_options = {k: v for k, v in (("cells_across", valve_cells_across),
                                        ("steps", valve_steps)) if v is not None}
-    valve, valve_error, valve_early = None, "", None
+    valve, valve_error, valve_early, early_error = None, "", None, ""
     if transient:
         try:
             valve = valve_transient(geometry_buffer, landing, keep_solutions=True,
                                     **valve_options)
-            if valve_early_start:
-                valve_early = early_valve_transient(geometry_buffer, landing)
         except CaseError as error:
             valve_error = str(error)
+    if transient and valve_early_start:
+        try:
+            valve_early = early_valve_transient(geometry_buffer, landing)
+        except CaseError as error:
+            early_error = str(error)
     return Cfd54Result(
         float(landing.events["max_stroke"][0]), float(p2), float(pn), float(p1), cfd_pn, cfd_p2,
         group_inertial_dp(states, UPSTREAM_GROUP, rho),
         group_inertial_dp(states, DOWNSTREAM_GROUP, rho), tuple(results.values()), label, paper,
         _p_lower_at_stroke_max(buffer, None),
         _p_lower_at_stroke_max(buffer, raw_factor_calibration(raw)) if raw else math.nan,
-        trace, transient_dp, landing, inertial, valve, valve_error, valve_early)
+        trace, transient_dp, landing, inertial, valve, valve_error, valve_early, early_error)
 
 
 def _p_lower_at_stroke_max(buffer, calibration) -> float:
@@ -370,8 +374,11 @@ def cfd54_section(ctx) -> Section:
                      "compression (calibrated landing)", reynolds_flags_frame(landing)),)
     valve_figures, valve_tables, valve_checks_, valve_text = _valve_parts(result, ctx)
     missing = () if raw else ("data/calibration.toml is missing: run `hpbuffer calibrate`",)
-    if result.valve_error:
-        missing += (f"the one-piece damping valve: {result.valve_error}",)
+    for label, error in (("the one-piece damping valve", result.valve_error),
+                         ("the damping valve started at the laminar limit",
+                          result.valve_early_error)):
+        if error:
+            missing += (f"{label}: {error}",)
     return Section("cfd54", "The 54 MPa check, its pressure field and the passage calibration",
                    cfd54_checks(result) + valve_checks_ + calibration_checks(rows),
                    tables + valve_tables, valve_figures + figures,
@@ -379,11 +386,16 @@ def cfd54_section(ctx) -> Section:
 
 
 def _valve_parts(r: Cfd54Result, ctx) -> tuple[tuple, tuple, tuple, tuple]:
-    """Figures, tables, checks and text of the one-piece valve (validation.valve_report)."""
+    """Figures, tables, checks and text of the one-piece valve (validation.valve_report); a
+    valve run that failed is a failing gating check, not a silent gap."""
+    from validation.valve_report import (failed_run_check, valve_checks, valve_frame,
+                                         valve_history_figure, valve_paragraph,
+                                         valve_pressure_figure)
+    failed = tuple(failed_run_check(name, error) for name, error in (
+        ("cfd54.valve_cfd_vs_inertial_lumped", r.valve_error),
+        ("cfd54.valve_early_start_vs_inertial_lumped", r.valve_early_error)) if error)
     if r.valve is None:
-        return (), (), (), ()
-    from validation.valve_report import (valve_checks, valve_frame, valve_history_figure,
-                                         valve_paragraph, valve_pressure_figure)
+        return (), (), failed, ()
     mu, rho = ctx.buffer.oil.viscosity_Pa_s, ctx.buffer.oil.density_kg_m3
     frame = valve_frame(r.valve, r.landing, mu, rho)
     figures = (
@@ -398,7 +410,7 @@ def _valve_parts(r: Cfd54Result, ctx) -> tuple[tuple, tuple, tuple, tuple]:
     tables = (Table("valve_transient", "One-piece damping valve through maximum compression "
                     "(CFD against the lumped model)", frame),)
     checks = valve_checks(r.valve, r.inertial, r.paper_Pa, PAPER_SOURCE, r.landing.history,
-                          mu, rho, r.valve_early)
+                          mu, rho, r.valve_early) + failed
     return figures, tables, checks, (valve_paragraph(r.valve, r.inertial, mu, rho),)
 
 

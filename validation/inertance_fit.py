@@ -215,19 +215,36 @@ class InertialLumped:
     inertial_dp_Pa: float
     added_mass_kg: float
     energy_residual: float
-    inner_inertance_kg_m4: float = 0.0
-    spool_group_inertance_kg_m4: float = 0.0
-    spool_group_dp_Pa: float = 0.0
+    inner_inertance_kg_m4: float
+    spool_group_inertance_kg_m4: float
+    spool_group_dp_Pa: float
+
+
+def networks_at_stroke_max(landing) -> tuple[tuple, tuple, tuple]:
+    """(state, network with the oil's inertial pressures, quasi-steady network) of ``landing``
+    at its max_stroke event; the spool's contact mode from the history sample nearest it."""
+    from lumped.model import accelerations, network
+
+    t, y = landing.events["max_stroke"]
+    state = tuple(map(float, y[:4]))
+    h = landing.history
+    mode = h["spool_mode"].iloc[int(np.argmin(np.abs(h["time_s"].to_numpy() - t)))]
+    return (state, accelerations(landing.plant, *state, mode)[2],
+            network(landing.plant, *state))
 
 
 def p_lower_at_stroke_max(landing) -> tuple[float, float]:
     """(P2 with the oil's inertial pressure, that inertial pressure) at the max_stroke event, Pa."""
-    from lumped.model import network
+    _, net, quasi = networks_at_stroke_max(landing)
+    return float(net[0]), float(net[0] - quasi[0])
 
-    t, y = landing.events["max_stroke"]
-    state = tuple(map(float, y[:4]))
-    p2 = accelerations_at(landing, t, state)[0]
-    return float(p2), float(p2 - network(landing.plant, *state)[0])
+
+def applied_inertance_factors(buffer, raw: dict) -> tuple[tuple[str, float], ...] | None:
+    """The inertance factors the 54 MPa check applies from a calibration file's raw TOML: the
+    fitted P2 -> Pn ones it records and the Pn -> P1 group's developed-flow ones; None when it
+    records no fit."""
+    recorded = fitted_factors(raw)
+    return None if recorded is None else recorded + spool_group_factors(buffer)
 
 
 def inertial_lumped(buffer, quasi, raw: dict, landing, states, trace) -> InertialLumped:
@@ -240,31 +257,18 @@ def inertial_lumped(buffer, quasi, raw: dict, landing, states, trace) -> Inertia
     from lumped.model import spool_group_inertance
 
     fit = fit_from_trace(landing, states, trace, buffer.oil.density_kg_m3)
-    recorded = fitted_factors(raw)
-    if recorded is not None:
-        factors, source = recorded, "the calibration file's [inertance] (hpbuffer calibrate)"
+    factors = applied_inertance_factors(buffer, raw)
+    if factors is not None:
+        source = "the calibration file's [inertance] (hpbuffer calibrate)"
     else:
-        factors = lumped_factors(fit, buffer, 2.0 * states["inner_holes"].geometry.radius_m)
+        factors = lumped_factors(fit, buffer, 2.0 * states["inner_holes"].geometry.radius_m) \
+            + spool_group_factors(buffer)
         source = "this section's own transient (the calibration file records none)"
-    factors = tuple(factors) + spool_group_factors(buffer)
     base = quasi or lumped.Calibration()
     run = lumped.simulate(buffer, calibration=dataclasses.replace(base, inertance_factors=factors))
-    p2, inertial = p_lower_at_stroke_max(run)
-    t, y = run.events["max_stroke"]
-    state = tuple(map(float, y[:4]))
-    net = accelerations_at(run, t, state)
-    return InertialLumped(fit, factors, source, float(t), float(y[0]), p2, inertial,
-                          run.plant.added_mass_kg, float(run.metrics["energy_residual"]),
-                          run.plant.inertance_inner_kg_m4,
+    state, net, quasi_net = networks_at_stroke_max(run)
+    return InertialLumped(fit, factors, source, float(run.events["max_stroke"][0]), state[0],
+                          float(net[0]), float(net[0] - quasi_net[0]), run.plant.added_mass_kg,
+                          float(run.metrics["energy_residual"]), run.plant.inertance_inner_kg_m4,
                           spool_group_inertance(run.plant, state[0], state[2]),
                           float(net[1] - net[2]))
-
-
-def accelerations_at(landing, t: float, state: tuple):
-    """The network (with the inertial pressures) of ``landing`` at ``state``, its contact mode
-    taken from the history sample nearest t."""
-    from lumped.model import accelerations
-
-    h = landing.history
-    mode = h["spool_mode"].iloc[int(np.argmin(np.abs(h["time_s"].to_numpy() - t)))]
-    return accelerations(landing.plant, *state, mode)[2]

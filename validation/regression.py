@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from datetime import datetime, timezone
 from pathlib import Path
 
@@ -218,10 +218,10 @@ def independent_checks(name: str, stored: dict, buffer=None) -> list[Check]:
     for p in passages:
         r_cfd, r_ref = q[f"{p}.r_cfd"].value, q[f"{p}.r_reference"].value
         row = {"passage": p, "r_cfd_Pa_s_m3": r_cfd, "r_reference_Pa_s_m3": r_ref,
-               "reynolds_cfd": 0.1, "reynolds_model_max": math.nan, "ratio_cfd_to_hp": math.nan}
-        checks.append(replace(passage_check(row), name=f"independent.{p}.r_cfd",
-                              note=f"the stored R_CFD against the passage's reference formula: "
-                                   f"ratio {r_cfd / r_ref:.4f}"))
+               "reynolds_cfd": 0.1}
+        checks.append(passage_check(row, name=f"independent.{p}.r_cfd",
+                                    note=f"the stored R_CFD against the passage's reference "
+                                         f"formula: ratio {r_cfd / r_ref:.4f}"))
         checks.append(_reference_formula_check(buffer, p, q[f"{p}.r_reference"].value))
     return checks
 

@@ -82,16 +82,18 @@ def annulus_row(buffer, mu: float, rho: float, cells: int, re_model: float) -> d
             "r_reference_Pa_s_m3": exact, "ratio_cfd_to_hp": res.resistance_Pa_s_per_m3 / exact}
 
 
-def passage_check(row: dict):
-    """R_CFD against the independent reference of the passage."""
+def passage_check(row: dict, name: str | None = None, note: str | None = None):
+    """R_CFD against the independent reference of the passage (``name`` and ``note`` default
+    to the report's passage section's)."""
     hole = row["passage"] != "annulus"
+    if note is None:
+        note = (f"R_CFD / R_HP = {row['ratio_cfd_to_hp']:.4f}; the lumped model reaches "
+                f"Re = {row['reynolds_model_max']:.3g} in this passage")
     return make_check(
-        f"passage_{row['passage']}.resistance", f"R_CFD, {row['passage']}, Re = "
+        name or f"passage_{row['passage']}.resistance", f"R_CFD, {row['passage']}, Re = "
         f"{row['reynolds_cfd']:.2g}", row["r_cfd_Pa_s_m3"], row["r_reference_Pa_s_m3"],
         HOLE_SOURCE if hole else ANNULUS_SOURCE, HOLE_TOLERANCE if hole else ANNULUS_TOLERANCE,
-        unit="Pa s m^-3",
-        note=f"R_CFD / R_HP = {row['ratio_cfd_to_hp']:.4f}; the lumped model reaches "
-             f"Re = {row['reynolds_model_max']:.3g} in this passage")
+        unit="Pa s m^-3", note=note)
 
 
 def passages_section(ctx) -> Section:

@@ -32,9 +32,9 @@ from scipy.integrate import solve_ivp
 
 from flow2d.valve import ring_pitch_gap_m
 from lumped.passages import (DEVELOPED_PIPE_ENERGY_FACTOR, annulus_conductance_kernel,
-                             annulus_energy_factor, annulus_flow_area_m2,
-                             hagen_poiseuille_kernel, passage_inertance_kernel,
-                             slow_change_inertance)
+                             annulus_energy_factor, annulus_inertance_kernel,
+                             hagen_poiseuille_kernel, parallel_inertance, slow_change_inertance,
+                             tube_inertance_kernel)
 from lumped.reynolds import LAMINAR_LIMIT_HOLE
 
 from validation.checks import make_check
@@ -54,29 +54,24 @@ def plate_inertance_bounds(trace: ValveTrace, viscosity_Pa_s: float, rho: float
     axis, damping-hole slot) as the valve's mesh holds them, Pa s^2 m^-3: plug-flow
     inertances in parallel, and :func:`slow_change_inertance` of the developed-flow ones."""
     g = trace.geometry
-    a_hole = math.pi * g.flow_hole_radius_m ** 2
-    ring = g.inner_ring
-    a_slot = annulus_flow_area_m2(ring.inner_radius_m, ring.outer_radius_m)
-    c_slot = annulus_energy_factor(ring.inner_radius_m, ring.outer_radius_m)
-    length = g.plate_length_m
-    fast = 1.0 / (1.0 / passage_inertance_kernel(a_hole, length, rho)
-                  + 1.0 / passage_inertance_kernel(a_slot, length, rho))
-    r_hole = hagen_poiseuille_kernel(2.0 * g.flow_hole_radius_m, length, viscosity_Pa_s)
-    r_slot = 1.0 / annulus_conductance_kernel(ring.inner_radius_m, ring.outer_radius_m, length,
-                                              viscosity_Pa_s)
+    d_hole, length = 2.0 * g.flow_hole_radius_m, g.plate_length_m
+    ri, ro = g.inner_ring.inner_radius_m, g.inner_ring.outer_radius_m
+    fast = parallel_inertance(tube_inertance_kernel(d_hole, length, rho),
+                              annulus_inertance_kernel(ri, ro, length, rho))
+    r_hole = hagen_poiseuille_kernel(d_hole, length, viscosity_Pa_s)
+    r_slot = 1.0 / annulus_conductance_kernel(ri, ro, length, viscosity_Pa_s)
     slow = slow_change_inertance(
-        r_hole, passage_inertance_kernel(a_hole, length, rho, 1, DEVELOPED_PIPE_ENERGY_FACTOR),
-        r_slot, passage_inertance_kernel(a_slot, length, rho, 1, c_slot))
+        r_hole, tube_inertance_kernel(d_hole, length, rho, 1, DEVELOPED_PIPE_ENERGY_FACTOR),
+        r_slot, annulus_inertance_kernel(ri, ro, length, rho, annulus_energy_factor(ri, ro)))
     return fast, slow
 
 
 def slot_plug_inertance_ratio(ring, length_m: float, rho: float) -> float:
     """Plug-flow inertance of a ring's slot over its n holes' (the slot matches their
     developed-flow inertance, so at short times it carries this much more inertia)."""
-    holes = passage_inertance_kernel(math.pi * ring.hole_diameter_m ** 2 / 4.0, length_m, rho,
-                                     ring.count)
-    return passage_inertance_kernel(annulus_flow_area_m2(ring.inner_radius_m, ring.outer_radius_m),
-                                    length_m, rho) / holes
+    holes = tube_inertance_kernel(ring.hole_diameter_m, length_m, rho, ring.count)
+    return annulus_inertance_kernel(ring.inner_radius_m, ring.outer_radius_m, length_m,
+                                    rho) / holes
 
 
 def spool_branches(trace: ValveTrace, viscosity_Pa_s: float, rho: float):
@@ -87,12 +82,11 @@ def spool_branches(trace: ValveTrace, viscosity_Pa_s: float, rho: float):
     ring = g.spool_ring
     r_holes = hagen_poiseuille_kernel(ring.hole_diameter_m, g.spool_holes_length_m,
                                       viscosity_Pa_s, ring.count)
-    i_holes = passage_inertance_kernel(math.pi * ring.hole_diameter_m ** 2 / 4.0,
-                                       g.spool_holes_length_m, rho, ring.count,
-                                       DEVELOPED_PIPE_ENERGY_FACTOR)
+    i_holes = tube_inertance_kernel(ring.hole_diameter_m, g.spool_holes_length_m, rho,
+                                    ring.count, DEVELOPED_PIPE_ENERGY_FACTOR)
     ri, ro = g.guide_radius_m, g.chamber_radius_m
     r_gap = 1.0 / annulus_conductance_kernel(ri, ro, g.spool_length_m, viscosity_Pa_s)
-    i_gap = passage_inertance_kernel(annulus_flow_area_m2(ri, ro), g.spool_length_m, rho, 1,
+    i_gap = annulus_inertance_kernel(ri, ro, g.spool_length_m, rho,
                                      annulus_energy_factor(ri, ro))
     return (r_holes, i_holes), (r_gap, i_gap)
 
@@ -240,6 +234,14 @@ def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str
     return tuple(checks)
 
 
+def failed_run_check(name: str, error: str):
+    """A gating check that fails because the CFD run it needs stopped (``error``, its one-line
+    CaseError): the report's verdict must not pass over a valve run that did not happen."""
+    return make_check(name, "one-piece valve CFD p_lower at maximum compression (the run "
+                      "failed)", math.nan, math.nan, "the run itself", AGREEMENT_TOLERANCE,
+                      unit="Pa", note=f"not computed: {error}")
+
+
 def _downstream_check(trace, inertial, circuit_drop_Pa, viscosity_Pa_s, rho):
     """The CFD's P_n - P_1 at t_max (zero flow: all inertial) against two parallel R-I branches
     from the CFD's own start (non-gating finding), with the lumped slow-change value beside."""
@@ -366,7 +368,7 @@ def valve_pressure_figure(trace: ValveTrace, path):
 
     from flow2d.output import wall_segments
 
-    solution = absolute_field(trace, len(trace.solutions) - 1)
+    solution = absolute_valve_field(trace, len(trace.solutions) - 1)
     m = solution.mesh
     zc, rc = np.meshgrid(m.zc_m, m.rc_m, indexing="ij")
     fig, ax = plt.subplots(figsize=(10.0, 4.2))
@@ -387,7 +389,7 @@ def valve_pressure_figure(trace: ValveTrace, path):
     return path
 
 
-def absolute_field(trace: ValveTrace, k: int):
+def absolute_valve_field(trace: ValveTrace, k: int):
     """The k-th kept solution with absolute pressures: its outlet at the lumped P_1 (Pa)."""
     import dataclasses
 

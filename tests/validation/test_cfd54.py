@@ -121,3 +121,23 @@ def test_calibration_chain_writes_the_fitted_inertance(quick_loop, tmp_path):
     assert fitted_factors(raw) == factors
     assert raw["inertance"]["cfd_factor"] == fit.factor
     assert load_calibration(applied).factors == load_calibration(recorded).factors
+
+
+def test_the_valve_runs_and_a_failed_valve_run_fails_the_report(quick_result, tmp_path):
+    """The fixture's valve transient ran and its gating checks pass; a valve run that stopped
+    (steady or early start) is a failing gating check, so the report cannot pass over it."""
+    import dataclasses
+
+    from validation.cfd54 import _valve_parts
+    assert quick_result.valve is not None and quick_result.valve_error == ""
+    ctx = ReportContext(lumped.load_buffer(), True, tmp_path)
+    checks = {c.name: c for c in _valve_parts(quick_result, ctx)[2]}
+    for name in ("cfd54.valve_cfd_vs_inertial_lumped", "cfd54.valve_cfd_vs_paper",
+                 "cfd54.valve_continuity"):
+        assert checks[name].gating and checks[name].passed
+    broken = dataclasses.replace(quick_result, valve=None, valve_error="stalled")
+    (check,) = _valve_parts(broken, ctx)[2]
+    assert check.gating and not check.passed and "stalled" in check.note
+    early = dataclasses.replace(quick_result, valve_early_error="not laminar")
+    failed = [c for c in _valve_parts(early, ctx)[2] if not c.passed and c.gating]
+    assert [c.name for c in failed] == ["cfd54.valve_early_start_vs_inertial_lumped"]

@@ -233,7 +233,7 @@ def _run_valve(args, buffer, landing) -> int:
 def _write_valve(out: Path, frame, trace) -> None:
     from flow2d.output import plot_fields, write_vtk
     from validation.outputs import staged_directory
-    from validation.valve_report import (absolute_field, valve_history_figure,
+    from validation.valve_report import (absolute_valve_field, valve_history_figure,
                                          valve_pressure_figure)
 
     with staged_directory(out) as tmp:
@@ -241,7 +241,7 @@ def _write_valve(out: Path, frame, trace) -> None:
         valve_pressure_figure(trace, tmp / f"{VALVE_NAME}_pressure.png")
         valve_history_figure(frame, None, tmp / f"{VALVE_NAME}_history.png")
         for k, t in enumerate(trace.time_s):
-            field = absolute_field(trace, k)
+            field = absolute_valve_field(trace, k)
             stem = f"{VALVE_NAME}_t{1e3 * t:09.4f}ms"
             write_vtk(field, str(tmp / f"{stem}.vtk"))
             plot_fields(field, str(tmp / f"{stem}.png"),
