@@ -158,7 +158,11 @@ class ValveTrace:
     wall_s: float
     solutions: tuple = field(default=(), repr=False, compare=False)
 
-START_REYNOLDS_ROUNDOFF = 1e-9  # relative: Re at start_time_s's instant, read back, may exceed
+
+def valve_geometry_at(buffer, history, time_s: float) -> ValveGeometry:
+    """The valve's geometry at an instant of a lumped landing: its annulus bore and length."""
+    return valve_geometry(buffer, history_function(history, "annulus_bore_diameter_m")(time_s),
+                          history_function(history, "annulus_length_m")(time_s))
 
 
 def start_time_s(history, t_stroke_max_s: float, reynolds: float = TRANSIENT_START_REYNOLDS
@@ -279,24 +283,21 @@ def valve_transient(buffer, landing, t_start_s: float | None = None,
     started = time.perf_counter()
     flow = history_function(history, "q_displaced_m3_s")
     p_upper = history_function(history, "p_upper_Pa")
-    at_start = unique_times(history)
-    re0 = max(float(np.interp(t0, at_start["time_s"], at_start[f"re_{n}"]))
-              for n in START_PASSAGES)
+    re0 = max(history_function(history, f"re_{n}")(t0) for n in START_PASSAGES)
     if start not in START_KINDS:
         raise CaseError(f"damping valve: start must be one of {', '.join(START_KINDS)}, "
                         f"got {start!r}")
-    reach = 1.0 + START_REYNOLDS_ROUNDOFF   # start_time_s's own instants pass the guards
-    if start == STEADY_START and re0 > MAX_CFD_REYNOLDS * reach:
+    # Re falls towards t_max: a start is within a reach when it is not before the instant
+    # start_time_s finds for it (comparing times, not Re read back by interpolation)
+    if start == STEADY_START and t0 < start_time_s(history, t_max, MAX_CFD_REYNOLDS):
         raise CaseError(f"damping valve: at the start {t0:g} s the lumped holes run at Re = "
                         f"{re0:.4g}, above {MAX_CFD_REYNOLDS:g}, the steady laminar solve's "
                         f"reach; start at {start_time_s(history, t_max):.6f} s or later")
-    if re0 > LAMINAR_LIMIT_HOLE * reach:
+    if t0 < start_time_s(history, t_max, LAMINAR_LIMIT_HOLE):
         raise CaseError(f"damping valve: at the start {t0:g} s the lumped holes run at Re = "
                         f"{re0:.4g}, above {LAMINAR_LIMIT_HOLE:g}: not laminar; start at "
                         f"{start_time_s(history, t_max, LAMINAR_LIMIT_HOLE):.6f} s or later")
-    bore = history_function(history, "annulus_bore_diameter_m")(t1)
-    length = history_function(history, "annulus_length_m")(t1)
-    geometry = valve_geometry(buffer, bore, length)
+    geometry = valve_geometry_at(buffer, history, t1)
     mu, rho = buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3
     q0 = flow(t0)
     case = valve_case(geometry, q0, mu, rho, cells_across)

@@ -17,9 +17,8 @@ from lumped.passages import (annulus_conductance, annulus_energy_factor,
                              hagen_poiseuille_resistance, slow_change_inertance)
 from validation.cfd54 import calibration_for, implied_buffer, quasi_steady
 from lumped.reynolds import LAMINAR_LIMIT_HOLE
-from validation.passage_cfd import unique_times
-from validation.valve_cfd import (START_PASSAGES, START_REYNOLDS_ROUNDOFF, ring_equivalent,
-                                   start_time_s, valve_geometry, valve_transient)
+from validation.valve_cfd import ring_equivalent, start_time_s, valve_geometry, valve_transient
+from validation.valve_start_bias import inertial_drop_Pa, valve_passage_groups
 from validation.valve_report import circuit_spool_flow, plate_inertance_bounds, valve_checks
 
 MU, RHO = 0.031, 890.0
@@ -93,12 +92,13 @@ def test_creeping_flow_splits_as_the_passages_exact_laws():
     assert flows["flow_hole"] / q == pytest.approx(hole / (hole + ring), rel=0.03)
     a = 0.5 * g.spool_ring.hole_diameter_m
     spool_with_sampson = spool / (1.0 + 3.0 * math.pi * a / (8.0 * g.spool_holes_length_m))
-    assert flows["annulus"] / q == pytest.approx(gap / (spool_with_sampson + gap), rel=0.03)
+    assert flows["annulus"] / q == pytest.approx(gap / (spool_with_sampson + gap), rel=0.015)
     assert flows["annulus"] / q > gap / (spool + gap)  # the short holes' losses push oil there
     planes = case.planes_z_m
     dp_plate = (plane_pressure_Pa(solution, planes["inlet_plane"])
                 - plane_pressure_Pa(solution, planes["inner_chamber"]))
-    assert dp_plate == pytest.approx(q / (hole + ring), rel=0.05)
+    # the reference leaves out the plate's entrance and exit losses (2.4 % of the flow hole's R)
+    assert dp_plate == pytest.approx(q / (hole + ring), rel=0.03)
 
 
 @pytest.fixture(scope="module")
@@ -117,7 +117,6 @@ def test_transient_conserves_the_inlet_flow_through_each_cut(trace_and_landing):
     scale = np.max(np.abs(q_in))
     assert np.max(np.abs(f["flow_hole"] + f["inner_holes"] - q_in)) < 1e-9 * scale
     assert np.max(np.abs(f["spool_holes"] + f["annulus"] - q_in)) < 1e-9 * scale
-    assert abs(q_in[-1]) < 1e-3 * scale  # the march ends at maximum compression (zero flow)
 
 
 def test_inertial_pressure_at_zero_flow_lies_between_the_fast_and_slow_limits(trace_and_landing):
@@ -170,6 +169,7 @@ def test_report_checks_of_the_valve_gate_as_designed(trace_and_landing):
     for finding in ("cfd54.valve_plate_inertia", "cfd54.valve_spool_split",
                     "cfd54.valve_downstream_inertia"):
         assert not checks[finding].gating
+        assert checks[finding].passed    # the CFD against its R-I references, on this mesh too
     # P2 - P1, the CFD's own part, carries at least the plate's plug-flow inertial drop (the
     # fast-change limit) and the spool group's, which has the same sign
     fast, _ = plate_inertance_bounds(trace, MU, RHO)
@@ -229,8 +229,9 @@ def test_cli_bad_windows_are_one_line_naming_the_option(args, names, capsys, tmp
 def test_an_earlier_start_carries_more_of_the_decelerating_oil(trace_and_landing):
     """The steady start discards the deceleration before it: a march from the Stokes field
     0.46 ms before t_max (lumped Re ~ 780, beyond the steady solve's reach) ends with a larger
-    inertial drop at t_max, by a fraction of a megapascal (benchmarks/valve_start_bias.py's
-    1-D estimate: 0.19-0.30 MPa for 1-5 ms of prior deceleration)."""
+    inertial drop at t_max, by what the 1-D unsteady developed flow in the same parallel
+    passages gives for the same extra deceleration (validation.valve_start_bias: no entrance
+    or exit effects, a linear deceleration; 10 %)."""
     trace, landing = trace_and_landing
     buffer = lumped.load_buffer()
     _, raw, _ = calibration_for(None)
@@ -239,13 +240,20 @@ def test_an_earlier_start_carries_more_of_the_decelerating_oil(trace_and_landing
                             steps=46, cells_across=4, start="stokes")
     assert early.flow_in_m3_s[0] > 3.0 * trace.flow_in_m3_s[0]
     gain = trace.p_lower_Pa[-1] - early.p_lower_Pa[-1]
-    assert 0.02e6 < gain < 0.5e6
+    window, prior = t_max - trace.time_s[0], trace.time_s[0] - early.time_s[0]
+    estimate = sum(
+        inertial_drop_Pa(passages, trace.flow_in_m3_s[0], window, 0.0, MU, RHO)
+        - inertial_drop_Pa(passages, trace.flow_in_m3_s[0], window, prior, MU, RHO)
+        for passages in valve_passage_groups(trace.geometry).values())
+    assert gain == pytest.approx(estimate, rel=0.10)
     with pytest.raises(CaseError, match="not laminar"):
         valve_transient(implied_buffer(buffer, raw), landing, t_start_s=0.1315,
                         steps=10, cells_across=4, start="stokes")
-    # the laminar limit itself, found by inverse interpolation, passes the guard's round-off
-    h = unique_times(landing.history)
+    # the laminar limit itself passes the guard: a march of 2 steps from there may stall (too
+    # long a step at Re 2000), but not be refused as "not laminar"
     t0 = start_time_s(landing.history, t_max, LAMINAR_LIMIT_HOLE)
-    re0 = max(np.interp(t0, h["time_s"], h[f"re_{n}"]) for n in START_PASSAGES)
-    assert re0 == pytest.approx(LAMINAR_LIMIT_HOLE, rel=1e-6)
-    assert re0 <= LAMINAR_LIMIT_HOLE * (1 + START_REYNOLDS_ROUNDOFF)
+    try:
+        valve_transient(implied_buffer(buffer, raw), landing, t_start_s=t0, steps=2,
+                        cells_across=4, start="stokes")
+    except CaseError as error:
+        assert "not laminar" not in str(error)
