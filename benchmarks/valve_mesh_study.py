@@ -16,7 +16,7 @@ import argparse
 import time
 
 import lumped
-from validation.cfd54 import calibration_for, implied_buffer, quasi_steady
+from validation.cfd54 import calibrated_drive
 from validation.gci import cell_size_m, grid_convergence_index
 from validation.valve_cfd import TRANSIENT_STEPS, valve_transient
 
@@ -28,10 +28,9 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=TRANSIENT_STEPS)
     args = parser.parse_args()
     buffer = lumped.load_buffer()
-    calibration, raw, label = calibration_for(None)
-    landing = lumped.simulate(buffer, calibration=quasi_steady(calibration))
-    geometry_buffer = implied_buffer(buffer, raw)
-    print(f"calibration: {label}; steps {args.steps}")
+    drive = calibrated_drive(buffer)
+    landing, geometry_buffer = drive.landing, drive.geometry_buffer
+    print(f"calibration: {drive.label}; steps {args.steps}")
     rows = []
     for cells in args.cells:
         start = time.perf_counter()

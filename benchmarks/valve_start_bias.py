@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 import lumped
-from validation.cfd54 import calibration_for, implied_buffer, quasi_steady
+from validation.cfd54 import calibrated_drive
 from validation.passage_cfd import unique_times
 from validation.valve_cfd import start_time_s, valve_geometry_at
 from validation.valve_start_bias import inertial_drop_Pa, valve_passage_groups
@@ -27,13 +27,13 @@ PRIOR_DECELERATION_S = (0.0, 1e-3, 5e-3)
 
 def main() -> None:
     buffer = lumped.load_buffer()
-    calibration, raw, _ = calibration_for(None)
-    landing = lumped.simulate(buffer, calibration=quasi_steady(calibration))
+    drive = calibrated_drive(buffer)
+    landing = drive.landing
     t_max = float(landing.events["max_stroke"][0])
     t0 = start_time_s(landing.history, t_max)
     h = unique_times(landing.history)
     q0 = float(np.interp(t0, h["time_s"], h["q_displaced_m3_s"]))
-    g = valve_geometry_at(implied_buffer(buffer, raw), landing.history, t_max)
+    g = valve_geometry_at(drive.geometry_buffer, landing.history, t_max)
     mu, rho = buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3
     groups = valve_passage_groups(g)
     print(f"valve start t0 = {t0:.6f} s, t_max = {t_max:.6f} s, q_in(t0) = {q0:.4e} m3/s, "

@@ -105,6 +105,27 @@ def quasi_steady(calibration: Calibration | None) -> Calibration | None:
     return dataclasses.replace(calibration, inertance_factors=())
 
 
+@dataclass(frozen=True, eq=False)
+class CalibratedDrive:
+    """What drives the 54 MPa CFD: the quasi-steady calibrated landing, and the buffer whose
+    geometry (the implied d_5) has that landing's resistances; with the calibration used."""
+    calibration: Calibration | None
+    raw: dict
+    label: str
+    landing: object
+    geometry_buffer: object
+
+
+def calibrated_drive(buffer, calibration_path: Path | None = None) -> CalibratedDrive:
+    """The quasi-steady lumped landing with ``calibration_path`` (default data/calibration.toml)
+    and the buffer of the implied geometry (:func:`implied_buffer`)."""
+    calibration, raw, label = calibration_for(calibration_path)
+    calibration = quasi_steady(calibration)
+    return CalibratedDrive(calibration, raw, label,
+                           lumped.simulate(buffer, calibration=calibration),
+                           implied_buffer(buffer, raw))
+
+
 def implied_buffer(buffer, raw: dict):
     """The buffer with the calibration's implied d_5 (the CFD geometry that has the lumped
     conductance), or ``buffer`` when the file gives none."""
@@ -198,10 +219,9 @@ def compute_cfd54(buffer, calibration_path: Path | None = None, refine: int = 0,
     flow2d.valve.DEFAULT_CELLS_ACROSS; ``valve_steps`` BDF2 steps, default
     validation.valve_cfd.TRANSIENT_STEPS); with ``valve_early_start`` also the valve started
     from the Stokes field at the laminar limit (validation.valve_cfd.early_valve_transient)."""
-    calibration, raw, label = calibration_for(calibration_path)
-    calibration = quasi_steady(calibration)
-    landing = lumped.simulate(buffer, calibration=calibration)
-    geometry_buffer = implied_buffer(buffer, raw)
+    drive = calibrated_drive(buffer, calibration_path)
+    calibration, raw, label = drive.calibration, drive.raw, drive.label
+    landing, geometry_buffer = drive.landing, drive.geometry_buffer
     states, net = passage_states(geometry_buffer, landing)
     mu, rho = buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3
     omega = math.pi / landing.metrics["t_stroke_max_s"]

@@ -244,7 +244,8 @@ def valve_transient(buffer, landing, t_start_s: float | None = None,
     buffer : lumped.BufferParameters
         Geometry (the CFD geometry: see ``validation.cfd54.implied_buffer``) and oil.
     landing : lumped simulation result
-        The quasi-steady calibrated landing that drives the valve.
+        The lumped landing that drives the valve (the 54 MPa check: the quasi-steady
+        calibrated one, validation.cfd54.calibrated_drive).
     t_start_s : float, optional
         Start of the march, s; default :func:`start_time_s`.
     steps : int

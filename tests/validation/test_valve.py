@@ -15,7 +15,7 @@ from flow2d.valve import ValveGeometry, branch_flows_m3_s, valve_case
 from lumped.errors import GeometryError
 from lumped.passages import (annulus_conductance, annulus_energy_factor,
                              hagen_poiseuille_resistance, slow_change_inertance)
-from validation.cfd54 import calibration_for, implied_buffer, quasi_steady
+from validation.cfd54 import calibrated_drive
 from lumped.reynolds import LAMINAR_LIMIT_HOLE
 from validation.valve_cfd import ring_equivalent, start_time_s, valve_geometry, valve_transient
 from validation.valve_start_bias import inertial_drop_Pa, valve_passage_groups
@@ -102,12 +102,14 @@ def test_creeping_flow_splits_as_the_passages_exact_laws():
 
 
 @pytest.fixture(scope="module")
-def trace_and_landing():
-    buffer = lumped.load_buffer()
-    calibration, raw, _ = calibration_for(None)
-    landing = lumped.simulate(buffer, calibration=quasi_steady(calibration))
-    geometry_buffer = implied_buffer(buffer, raw)
-    return valve_transient(geometry_buffer, landing, steps=4, cells_across=4), landing
+def drive():
+    return calibrated_drive(lumped.load_buffer())
+
+
+@pytest.fixture(scope="module")
+def trace_and_landing(drive):
+    return (valve_transient(drive.geometry_buffer, drive.landing, steps=4, cells_across=4),
+            drive.landing)
 
 
 def test_transient_conserves_the_inlet_flow_through_each_cut(trace_and_landing):
@@ -226,17 +228,15 @@ def test_cli_bad_windows_are_one_line_naming_the_option(args, names, capsys, tmp
     assert len(err) == 1 and names in err[0] and not (tmp_path / "o").exists()
 
 
-def test_an_earlier_start_carries_more_of_the_decelerating_oil(trace_and_landing):
+def test_an_earlier_start_carries_more_of_the_decelerating_oil(trace_and_landing, drive):
     """The steady start discards the deceleration before it: a march from the Stokes field
     0.46 ms before t_max (lumped Re ~ 780, beyond the steady solve's reach) ends with a larger
     inertial drop at t_max, by what the 1-D unsteady developed flow in the same parallel
     passages gives for the same extra deceleration (validation.valve_start_bias: no entrance
     or exit effects, a linear deceleration; 10 %)."""
     trace, landing = trace_and_landing
-    buffer = lumped.load_buffer()
-    _, raw, _ = calibration_for(None)
     t_max = trace.time_s[-1]
-    early = valve_transient(implied_buffer(buffer, raw), landing, t_start_s=t_max - 4.6e-4,
+    early = valve_transient(drive.geometry_buffer, landing, t_start_s=t_max - 4.6e-4,
                             steps=46, cells_across=4, start="stokes")
     assert early.flow_in_m3_s[0] > 3.0 * trace.flow_in_m3_s[0]
     gain = trace.p_lower_Pa[-1] - early.p_lower_Pa[-1]
@@ -247,13 +247,13 @@ def test_an_earlier_start_carries_more_of_the_decelerating_oil(trace_and_landing
         for passages in valve_passage_groups(trace.geometry).values())
     assert gain == pytest.approx(estimate, rel=0.10)
     with pytest.raises(CaseError, match="not laminar"):
-        valve_transient(implied_buffer(buffer, raw), landing, t_start_s=0.1315,
+        valve_transient(drive.geometry_buffer, landing, t_start_s=0.1315,
                         steps=10, cells_across=4, start="stokes")
     # the laminar limit itself passes the guard: a march of 2 steps from there may stall (too
     # long a step at Re 2000), but not be refused as "not laminar"
     t0 = start_time_s(landing.history, t_max, LAMINAR_LIMIT_HOLE)
     try:
-        valve_transient(implied_buffer(buffer, raw), landing, t_start_s=t0, steps=2,
+        valve_transient(drive.geometry_buffer, landing, t_start_s=t0, steps=2,
                         cells_across=4, start="stokes")
     except CaseError as error:
         assert "not laminar" not in str(error)
