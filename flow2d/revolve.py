@@ -36,7 +36,7 @@ def profile_loops(profile: Profile) -> list[np.ndarray]:
     for a, b in directed:
         if (b, a) not in directed:
             if a in boundary:
-                raise CaseError("profile_outline: two boundary loops touch at the corner "
+                raise CaseError("profile_loops: two boundary loops touch at the corner "
                                 f"(z, r) = ({zs[a[0]]:g}, {rs[a[1]]:g}) m")
             boundary[a] = b
     loops = []

@@ -11,6 +11,7 @@ diagonal scale) relative to the largest velocity; a solve that stalls or diverge
 """
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass, field
 
@@ -74,6 +75,18 @@ class FlowSolution:
     time_s: float = 0.0
     wall_s: float = 0.0
     state: np.ndarray = field(default=None, repr=False)
+
+
+def scaled_solution(solution: FlowSolution, factor: float,
+                    time_s: float | None = None) -> FlowSolution:
+    """``solution`` with its velocities, (gauge) pressures and state multiplied by ``factor``:
+    a creeping (Stokes) field is linear in its flow, so a field solved at a small flow, scaled,
+    is the creeping field of the larger one. ``time_s`` (s) relabels it if given."""
+    return dataclasses.replace(
+        solution, uz_faces_m_s=solution.uz_faces_m_s * factor,
+        ur_faces_m_s=solution.ur_faces_m_s * factor, p_cells_Pa=solution.p_cells_Pa * factor,
+        state=None if solution.state is None else solution.state * factor,
+        time_s=solution.time_s if time_s is None else float(time_s))
 
 
 @dataclass(frozen=True)

@@ -134,16 +134,15 @@ def valve_profile(g: ValveGeometry) -> Profile:
 
 
 def valve_planes(g: ValveGeometry, z_nodes_m: np.ndarray) -> dict[str, float]:
-    """Named planes (m, on node lines): ``inlet_plane`` (P_2) and ``outlet_plane`` (P_1) at the
-    ends, ``inner_chamber`` (P_n: the chamber's middle), ``plate_mid`` and ``spool_holes_mid``
-    (where the branches' flows are read)."""
+    """The valve's own named planes (m, on node lines), beside the profile case's
+    ``inlet_plane`` (P_2) and ``outlet_plane`` (P_1): ``inner_chamber`` (P_n: the chamber's
+    middle), ``plate_mid`` and ``spool_holes_mid`` (where the branches' flows are read)."""
     z = g.z_stations_m()
     lc = g.chamber_length_m
 
     def node(z_m):
         return float(z_nodes_m[np.argmin(np.abs(z_nodes_m - z_m))])
-    return {"inlet_plane": z["inlet"], "outlet_plane": z["outlet"],
-            "inner_chamber": node(z["plate_end"] + 0.5 * lc),
+    return {"inner_chamber": node(z["plate_end"] + 0.5 * lc),
             "plate_mid": node(0.5 * (z["plate_start"] + z["plate_end"])),
             "spool_holes_mid": node(0.5 * (z["spool_start"] + z["spool_holes_end"]))}
 
@@ -157,7 +156,7 @@ def valve_case(g: ValveGeometry, flow_rate_m3_s: float, viscosity_Pa_s: float,
     """
     case = profile_case(valve_profile(g), flow_rate_m3_s, viscosity_Pa_s, density_kg_m3,
                         cells_across=cells_across)
-    planes = valve_planes(g, case.problem.mesh.z_nodes_m)
+    planes = dict(case.planes_z_m, **valve_planes(g, case.problem.mesh.z_nodes_m))
     params = dict(case.parameters, chamber_radius_m=g.chamber_radius_m, gap_m=g.gap_m)
     return Case(VALVE_NAME, case.problem, MappingProxyType(planes), "plate_mid",
                 MappingProxyType(params), case.profile)

@@ -44,7 +44,7 @@ from flow2d.errors import CaseError, SolverError
 from flow2d.passages import STEADY_SETTINGS, PassageGeometry, annulus_chambers_case
 from flow2d.post import flow_rate_m3_s, plane_pressure_Pa, plane_reynolds
 from flow2d.remap import map_solution
-from flow2d.solver import FlowSolution, solve_steady
+from flow2d.solver import FlowSolution, scaled_solution, solve_steady
 from lumped.passages import annulus_resistance, couette_flow_rate
 from lumped.reynolds import LAMINAR_LIMIT_HOLE
 
@@ -301,7 +301,7 @@ def stokes_start(annulus: MovingAnnulus, flow_m3_s: float, viscosity_Pa_s: float
     case = annulus_chambers_case(geometry, small, viscosity_Pa_s, density_kg_m3,
                                  _cells_across(annulus))
     steady = solve_steady(case.problem, STEADY_SETTINGS)
-    return dataclasses.replace(steady, time_s=float(t0_s), state=steady.state / STOKES_FRACTION)
+    return scaled_solution(steady, 1.0 / STOKES_FRACTION, t0_s)
 
 
 def _chunk(annulus: MovingAnnulus, sol: FlowSolution, dt_s: float, steps: int, callback):

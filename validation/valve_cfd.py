@@ -31,7 +31,7 @@ from scipy.optimize import least_squares
 from flow2d.errors import CaseError, SolverError
 from flow2d.passages import MAX_CFD_REYNOLDS, STEADY_SETTINGS, reynolds_ladder
 from flow2d.post import plane_pressure_Pa, plane_reynolds
-from flow2d.solver import BDF2, solve_steady, solve_transient
+from flow2d.solver import BDF2, scaled_solution, solve_steady, solve_transient
 from flow2d.valve import (DEFAULT_CELLS_ACROSS, Ring, ValveGeometry,
                           branch_flows_m3_s, valve_case)
 from lumped.passages import (DEVELOPED_PIPE_ENERGY_FACTOR, annulus_conductance_kernel,
@@ -195,7 +195,7 @@ def steady_start(case, flow_rate_m3_s: float, reynolds: float):
     CaseError
         The continuation stalls even with split steps (names the flow reached).
     """
-    targets = [re / reynolds for re in reynolds_ladder(reynolds)] if reynolds > 1.0 else [1.0]
+    targets = [re / reynolds for re in reynolds_ladder(reynolds)]
     solution, reached, splits = None, 0.0, 0
     while targets:
         fraction = targets[0]
@@ -220,10 +220,7 @@ def stokes_start(case, flow_rate_m3_s: float):
     where the convective terms are negligible) and multiplied (Stokes flow is linear in Q)."""
     small = STOKES_FRACTION * flow_rate_m3_s
     solution = solve_steady(_with_inlet_flow(case.problem, small), STEADY_SETTINGS)
-    k = flow_rate_m3_s / small
-    return dataclasses.replace(solution, uz_faces_m_s=solution.uz_faces_m_s * k,
-                               ur_faces_m_s=solution.ur_faces_m_s * k,
-                               p_cells_Pa=solution.p_cells_Pa * k, state=solution.state * k)
+    return scaled_solution(solution, flow_rate_m3_s / small)
 
 
 def _with_inlet_flow(problem, flow_rate_m3_s: float):

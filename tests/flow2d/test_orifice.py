@@ -82,3 +82,22 @@ def test_excess_pressure_drop_rises_with_reynolds_like_developing_flow():
     # a full Borda-Carnot expansion loss (1) plus the creeping part
     upper = developing_flow_incremental_pressure_drop(1e300) + 1.0 + creeping[-1] + 0.5
     assert developing_flow_incremental_pressure_drop(1e300) < k[-1] < upper
+
+
+def test_a_scaled_creeping_field_is_the_creeping_field_of_the_larger_flow():
+    """Stokes flow is linear in Q: the field solved at q, scaled by 10 (flow2d.solver.
+    scaled_solution, used to start marches from the creeping field), is the field solved at
+    10 q, in velocity and pressure, while the convective term is negligible (Re ~ 2e-5 here:
+    the difference scales with Re, 3e-3 of the field at Re 0.17)."""
+    from flow2d.cases import orifice_case
+    from flow2d.solver import scaled_solution, solve_steady
+    q = 1e-13
+    small = solve_steady(orifice_case(1e-3, 2e-3, q, cells_per_radius=6).problem)
+    large = solve_steady(orifice_case(1e-3, 2e-3, 10 * q, cells_per_radius=6).problem)
+    scaled = scaled_solution(small, 10.0, time_s=0.5)
+    assert scaled.time_s == 0.5
+    fluid = ~np.isnan(large.p_cells_Pa)
+    scale_u, scale_p = np.max(np.abs(large.uz_faces_m_s)), np.max(np.abs(large.p_cells_Pa[fluid]))
+    assert np.max(np.abs(scaled.uz_faces_m_s - large.uz_faces_m_s)) < 1e-5 * scale_u
+    assert np.max(np.abs(scaled.ur_faces_m_s - large.ur_faces_m_s)) < 1e-5 * scale_u
+    assert np.max(np.abs(scaled.p_cells_Pa[fluid] - large.p_cells_Pa[fluid])) < 1e-5 * scale_p

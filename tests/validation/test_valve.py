@@ -213,6 +213,10 @@ def test_valve_revolves_into_a_watertight_surface_with_the_fluid_volume(tmp_path
                            "damping_valve", "--out", str(out)], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert trimesh.load(out).is_watertight
+    # the islands make it a view only: the meridional slice reads one loop and says so
+    from flow2d.stl_profile import profile_from_stl
+    with pytest.raises(CaseError, match="more than one piece"):
+        profile_from_stl(out)
 
 
 @pytest.mark.parametrize("args, names", [

@@ -31,8 +31,11 @@ def register(subparsers) -> None:
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("--passage", metavar="NAME",
                         help=f"one of {', '.join(PASSAGE_NAMES)}, or damping_valve (the one-way "
-                             "damping valve as one domain, at maximum compression)")
-    source.add_argument("--from-stl", metavar="FILE", help="closed surface of the fluid region")
+                             "damping valve as one domain, at maximum compression; its surface "
+                             "has solid islands, for viewing: --from-stl reads one loop)")
+    source.add_argument("--from-stl", metavar="FILE",
+                        help="closed surface of the fluid region whose meridional cut is one "
+                             "loop (no solid islands)")
     parser.add_argument("--out", metavar="FILE", help="with --passage: surface file to write")
     parser.add_argument("--sections", type=int, default=None, metavar="N",
                         help="with --passage: flat sections of the revolution (default 128)")
