@@ -180,7 +180,9 @@ def valve_checks(trace: ValveTrace, inertial, paper_Pa: float, paper_source: str
              f"state at t = {trace.time_s[0]:.6f} s to t_max = {t_max:.6f} s with the lumped "
              "displaced flow at its inlet; the inertance was fitted to the damping-hole "
              "transient, not to this run; the P_n -> P_1 group's is not fitted (developed-flow "
-             "inertances, slow-change limit)")] if inertial is not None else []
+             "inertances, slow-change limit). P2 = P1 + the CFD's part, and P1 is the lumped gas "
+             "pressure: this gate tests the stroke and the order of the inertial drop; the "
+             "CFD's part itself is cfd54.valve_dynamic_part")] if inertial is not None else []
     checks.append(make_check(
         "cfd54.valve_cfd_vs_paper", "one-piece valve CFD p_lower at maximum compression vs the "
         "paper's Fluent peak", p2, paper_Pa, paper_source, PAPER_TOLERANCE, unit="Pa"))
