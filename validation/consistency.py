@@ -14,6 +14,8 @@ from lumped.reported import load_reported
 from lumped.reynolds import LAMINAR_LIMIT_HOLE
 
 RK4_STABILITY_LIMIT = 2.785  # |h lambda| on the negative real axis for classical RK4
+FIXED_FAMILY_GAPS_M = (0.1e-3, 0.25e-3, 0.5e-3, 1e-3, 1.5e-3, 2.5e-3, 4e-3, 5.5e-3)
+"""Radial gaps (m) of the fixed dampers studied beside Table 2's two chamber diameters."""
 
 
 def paper_energy_numbers(buffer: BufferParameters) -> dict:
@@ -63,6 +65,73 @@ def literal_annulus_numbers(buffer: BufferParameters) -> dict:
         "inner_holes_Pa_s_m3": 1.0 / plant.g_inner_m3_s_Pa,
         "spool_holes_Pa_s_m3": 1.0 / plant.g_spool_m3_s_Pa,
     }
+
+
+def fixed_damper_diameters(buffer: BufferParameters,
+                           gaps_m: tuple[float, ...] = FIXED_FAMILY_GAPS_M) -> tuple[float, ...]:
+    """Constant chamber diameters (m) of the fixed-damper family: the guide plus twice each
+    gap, and Table 2's two diameters, ascending."""
+    guide = buffer.annulus.spool_guide_diameter_m
+    table2 = buffer.annulus.fixed_chamber_diameters_m
+    return tuple(sorted({guide + 2.0 * gap for gap in gaps_m} | set(table2)))
+
+
+def fixed_damper_family(buffer: BufferParameters, v0_m_s: float = 3.0,
+                        gaps_m: tuple[float, ...] = FIXED_FAMILY_GAPS_M) -> dict:
+    """Every fixed damper of this buffer against Table 2's 1404.5 kN (3 m/s).
+
+    A fixed damper differs from the variable one only in its constant chamber diameter, so
+    the family from an almost closed gap to Table 2's d = 0.12 m spans every fixed damper the
+    paper's other parameters allow. At touchdown the spool sits on its seat and the network
+    is explicit: ``P2 - P1 = (R_in + 1/(G_spool + G_annulus)) A v0``, so no fixed damper can
+    push more than ``A (P0 + (R_in + R_spool) A v0)`` (the annulus closed), and Table 2's
+    force would need a Pn -> P1 resistance ``(F/A - P0)/(A v0) - R_in``.
+
+    Parameters
+    ----------
+    buffer : BufferParameters
+    v0_m_s : float
+        Touchdown speed in m/s (Table 2's is 3 m/s).
+    gaps_m : tuple of float
+        Radial gaps in m of the family's members besides Table 2's diameters.
+
+    Returns
+    -------
+    dict
+        Scalars (SI; the variable damper's maximum force and efficiency among them) and one
+        dict per member, keyed ``d=<diameter> m``: gap, touchdown force, maximum force and its
+        time, maximum stroke, efficiency and its energy bound. Nominal laws (no calibration).
+    """
+    table2 = load_reported()["landing_3ms_fixed_0p10"]
+    plant = build_plant(buffer)
+    area, p0 = plant.area_m2, plant.p0_Pa
+    flow = area * v0_m_s
+    r_inner, r_spool = 1.0 / plant.g_inner_m3_s_Pa, 1.0 / plant.g_spool_m3_s_Pa
+    out: dict = {
+        "touchdown_force_bound_N": area * (p0 + (r_inner + r_spool) * flow),
+        "pn_p1_resistance_bound_Pa_s_m3": r_spool,
+        "pn_p1_resistance_for_table2_Pa_s_m3": (table2["force_max_N"] / area - p0) / flow
+        - r_inner,
+        "table2_force_max_N": table2["force_max_N"],
+        "table2_efficiency": table2["efficiency"],
+    }
+    variable = simulate(buffer, v0=v0_m_s).metrics
+    out["variable_force_max_N"], out["variable_efficiency"] = (variable["force_max_N"],
+                                                               variable["efficiency"])
+    members = {}
+    for diameter in fixed_damper_diameters(buffer, gaps_m):
+        result = simulate(buffer, v0=v0_m_s, damper="fixed", fixed_diameter_m=diameter)
+        m = result.metrics
+        members[f"d={diameter:.4f} m"] = {
+            "diameter_m": diameter,
+            "gap_m": (diameter - buffer.annulus.spool_guide_diameter_m) / 2.0,
+            "touchdown_force_N": float(result.history["force_N"].iloc[0]),
+            "force_max_N": m["force_max_N"], "t_force_max_s": m["t_force_max_s"],
+            "stroke_max_m": m["stroke_max_m"], "efficiency": m["efficiency"],
+            "efficiency_bound": m["efficiency_bound"]}
+    out["force_max_of_family_N"] = max(v["force_max_N"] for v in members.values())
+    out.update(members)
+    return out
 
 
 def laminar_validity(result) -> dict:

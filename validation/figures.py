@@ -207,3 +207,47 @@ def integrator_comparison_figure(buffer, path: str | Path) -> Path:
     ax1.set(xlabel="time (s)", ylabel="stroke (m)", title="3 m/s: stroke")
     ax2.set(xlabel="time (s)", ylabel="force (kN)", title="3 m/s: resistant force", xlim=(0, 0.5))
     return _finish_pair(fig, (ax1, ax2), path)
+
+
+def fixed_damper_family_figure(family: dict, table2_diameters_m: tuple[float, float],
+                               path: str | Path) -> Path:
+    """Maximum force and efficiency of every fixed damper against its radial gap, with the
+    variable damper, the closed-form touchdown bound and Table 2's reported fixed dampers.
+
+    Parameters
+    ----------
+    family : dict
+        :func:`validation.consistency.fixed_damper_family`'s result.
+    table2_diameters_m : (float, float)
+        Chamber diameters in m of Table 2's two fixed dampers (data/buffer.toml).
+    path : str or Path
+        PNG to write (folders made).
+    """
+    paper = load_reported()
+    members = sorted((v for v in family.values() if isinstance(v, dict)),
+                     key=lambda m: m["gap_m"])
+    gap_mm = [1e3 * m["gap_m"] for m in members]
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10.5, 4.0), dpi=110)
+    ax1.semilogx(gap_mm, [m["force_max_N"] / 1e3 for m in members], "o-",
+                 label="model: fixed damper, F_max")
+    ax1.semilogx(gap_mm, [m["touchdown_force_N"] / 1e3 for m in members], "s--", ms=4,
+                 label="model: fixed damper, touchdown force")
+    ax1.axhline(family["touchdown_force_bound_N"] / 1e3, color="k", lw=0.8, ls=":",
+                label="closed-form bound, annulus closed")
+    ax1.axhline(family["variable_force_max_N"] / 1e3, color="tab:green",
+                label="model: variable damper")
+    ax2.semilogx(gap_mm, [m["efficiency"] for m in members], "o-", label="model: fixed damper")
+    ax2.axhline(family["variable_efficiency"], color="tab:green", label="model: variable damper")
+    guide = members[0]["diameter_m"] - 2 * members[0]["gap_m"]
+    for key, diameter in zip(("landing_3ms_fixed_0p10", "landing_3ms_fixed_0p12"),
+                             table2_diameters_m):
+        gap = 1e3 * (diameter - guide) / 2
+        ax1.plot([gap], [paper[key]["force_max_N"] / 1e3], **PAPER_STYLE)
+        ax2.plot([gap], [paper[key]["efficiency"]], **PAPER_STYLE)
+    ax1.plot([], [], label="paper: Table 2, fixed d = 0.10 / 0.12 m", **PAPER_STYLE)
+    ax2.plot([], [], label="paper: Table 2, fixed d = 0.10 / 0.12 m", **PAPER_STYLE)
+    ax1.set(xlabel="radial gap of the fixed damper (mm)", ylabel="maximum force (kN)",
+            title="every fixed damper, 3 m/s: maximum force")
+    ax2.set(xlabel="radial gap of the fixed damper (mm)", ylabel="efficiency",
+            title="every fixed damper, 3 m/s: efficiency")
+    return _finish_pair(fig, (ax1, ax2), path)

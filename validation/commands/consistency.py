@@ -19,7 +19,7 @@ def register(subparsers) -> None:
     parser.add_argument("--params", type=Path, default=DEFAULT_BUFFER_PATH, metavar="FILE")
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--figures", type=Path, default=None, metavar="DIR",
-                        help="also draw the spool-study and integrator figures into DIR")
+                        help="also draw the spool-study, integrator and fixed-damper figures into DIR")
     parser.set_defaults(func=run)
 
 
@@ -32,6 +32,7 @@ def collect(buffer) -> dict:
         "laminar_validity_5ms": consistency.laminar_validity(simulate(buffer, v0=5.0)),
         "spool_time_constants": consistency.spool_time_constants(landing),
         "spool_integrators": consistency.spool_integrator_comparison(buffer),
+        "fixed_damper_family": consistency.fixed_damper_family(buffer),
     }
 
 
@@ -39,9 +40,13 @@ def run(args: argparse.Namespace) -> int:
     buffer = load_buffer(args.params)
     numbers = collect(buffer)
     if args.figures:
-        from validation.figures import integrator_comparison_figure, spool_study_figure
+        from validation.figures import (fixed_damper_family_figure, integrator_comparison_figure,
+                                        spool_study_figure)
         spool_study_figure(buffer, args.figures / "spool_rk4.png")
         integrator_comparison_figure(buffer, args.figures / "rk4_vs_lsoda.png")
+        fixed_damper_family_figure(numbers["fixed_damper_family"],
+                                   buffer.annulus.fixed_chamber_diameters_m,
+                                   args.figures / "fixed_damper_family.png")
     if args.json:
         sys.stdout.write(dumps(numbers) + "\n")
         return 0

@@ -1,0 +1,98 @@
+"""Every fixed damper of the buffer against Table 2 (issue 2, point 2; docs/model.md, 'Table 2').
+
+The references are closed forms written here from textbook laws, not the model's functions:
+Hagen-Poiseuille for the holes (eq. 7 of the paper) and the concentric-annulus Poiseuille flow
+(White, Viscous Fluid Flow, 3rd ed., eq. 3-49) for the annular passage, combined by the network
+at touchdown (the spool on its seat, so no Couette flow), and the energy bound on the
+efficiency.
+"""
+import math
+
+import pytest
+
+import lumped
+from lumped.reported import load_reported
+from validation.consistency import fixed_damper_diameters, fixed_damper_family
+
+V0 = 3.0
+
+
+@pytest.fixture(scope="module")
+def buffer():
+    return lumped.load_buffer()
+
+
+@pytest.fixture(scope="module")
+def family(buffer):
+    return fixed_damper_family(buffer, v0_m_s=V0)
+
+
+def _members(family):
+    return [v for v in family.values() if isinstance(v, dict)]
+
+
+def _hole_conductance(n, d, length, mu):
+    return n * math.pi * d**4 / (128.0 * mu * length)
+
+
+def _annulus_conductance(r_i, r_o, length, mu):
+    return math.pi / (8.0 * mu * length) * (
+        r_o**4 - r_i**4 - (r_o**2 - r_i**2) ** 2 / math.log(r_o / r_i))
+
+
+def _touchdown_force(buffer, diameter_m):
+    """A (P0 + (R_in + 1/(G_spool + G_annulus)) A v0), each law from its textbook form."""
+    mu = buffer.oil.viscosity_Pa_s
+    ih, fh, sh = buffer.inner_holes, buffer.flow_hole, buffer.spool_holes
+    g_in = (_hole_conductance(ih.count, ih.diameter_m, ih.length_m, mu)
+            + _hole_conductance(fh.count, fh.diameter_m, ih.length_m, mu))
+    g_spool = _hole_conductance(sh.count, sh.diameter_m, sh.length_m, mu)
+    g_ann = _annulus_conductance(buffer.annulus.spool_guide_diameter_m / 2, diameter_m / 2,
+                                 buffer.annulus.initial_length_m, mu)
+    area = buffer.cylinders.effective_area_m2
+    return area * (buffer.gas.initial_pressure_Pa + (1 / g_in + 1 / (g_spool + g_ann)) * area * V0)
+
+
+def test_family_spans_table2_and_nearly_closed_gaps(buffer, family):
+    diameters = [m["diameter_m"] for m in _members(family)]
+    assert diameters == sorted(diameters) == list(fixed_damper_diameters(buffer))
+    for d in buffer.annulus.fixed_chamber_diameters_m:
+        assert d in diameters
+    assert min(m["gap_m"] for m in _members(family)) < 0.2e-3  # nearly closed: 0.1 mm
+
+
+def test_touchdown_force_is_the_network_closed_form(buffer, family):
+    for member in _members(family):
+        assert member["touchdown_force_N"] == pytest.approx(
+            _touchdown_force(buffer, member["diameter_m"]), rel=1e-9)
+
+
+def test_touchdown_bound_is_the_closed_annulus_limit(buffer, family):
+    """G_annulus -> 0: the bound is approached from below as the gap closes."""
+    closed = _touchdown_force(buffer, buffer.annulus.spool_guide_diameter_m * (1 + 1e-9))
+    assert family["touchdown_force_bound_N"] == pytest.approx(closed, rel=1e-6)
+    assert all(m["touchdown_force_N"] <= family["touchdown_force_bound_N"] * (1 + 1e-12)
+               for m in _members(family))
+
+
+def test_table2_wide_gaps_give_identical_dampers(family, buffer):
+    """Table 2 reports the same 1404.50 kN for d = 0.10 and 0.12 m: in the model too the two
+    wide gaps are short circuits beside the spool holes."""
+    d10, d12 = buffer.annulus.fixed_chamber_diameters_m
+    m10, m12 = family[f"d={d10:.4f} m"], family[f"d={d12:.4f} m"]
+    assert m10["force_max_N"] == pytest.approx(m12["force_max_N"], rel=1e-3)
+
+
+def test_no_fixed_damper_reaches_table2(family):
+    """Table 2's 1404.5 kN (tolerance 5 %) lies outside every fixed damper of this buffer; the
+    Pn -> P1 resistance it needs at touchdown exceeds the spool holes' (the most any fixed
+    damper can put in series, with its annulus closed)."""
+    table2 = load_reported()["landing_3ms_fixed_0p10"]["force_max_N"]
+    assert family["force_max_of_family_N"] < 0.95 * table2
+    assert family["pn_p1_resistance_for_table2_Pa_s_m3"] > 5 * family["pn_p1_resistance_bound_Pa_s_m3"]
+
+
+def test_each_efficiency_is_its_energy_bound(family):
+    """(m v0^2/2 + m g s_max) / (F_max s_max) by energy conservation (REFERENCES.md)."""
+    for member in _members(family):
+        assert member["efficiency"] == pytest.approx(member["efficiency_bound"], rel=5e-4)
