@@ -13,6 +13,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pandas as pd
 from scipy.integrate import solve_ivp
+from scipy.optimize import minimize_scalar
 
 from lumped.errors import IntegrationError, ParameterError
 from lumped.metrics import compute_metrics
@@ -26,6 +27,20 @@ METHODS = ADAPTIVE_METHODS + ("RK4",)
 RK4_STEP_S = 1.0e-3
 MAX_SEGMENTS = 5000
 ATOL_SCALE = np.array([1e-3, 1e-3, 1e-4, 1e-3, 1.0])  # m, m/s, m, m/s, J
+PEAK_COLUMNS = ("force_N", "overload_g", "spool_travel_m", "spool_velocity_m_s")
+"""History columns whose largest value (of |spool_velocity_m_s|) is located on the adaptive
+solution's dense output and added to the history as a row of its own."""
+PEAK_TIME_TOL_S = 1e-8
+
+
+@dataclass(frozen=True)
+class Segment:
+    """One contact mode's part of an adaptive solution: its rows in the concatenated samples
+    (``first`` to ``last`` inclusive) and the solver's dense output over it."""
+    first: int
+    last: int
+    mode: str
+    dense: object = field(repr=False)
 
 
 @dataclass(frozen=True)
@@ -73,6 +88,8 @@ def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = Non
     Returns
     -------
     LandingResult
+        Its history holds the solver's steps and, for the adaptive methods, one more row at the
+        located peak of each of PEAK_COLUMNS (:func:`with_peaks`); RK4's is its 1 ms steps.
     """
     _check_inputs(v0, t_end, method, rtol)
     plant = build_plant(buffer, mass_kg=mass, damper=damper, fixed_diameter_m=fixed_diameter_m,
@@ -81,10 +98,12 @@ def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = Non
     y0 = np.array([0.0, v_start, 0.0, vh_start, loss])
     if method == "RK4":
         t, y, modes, events = _integrate_rk4(plant, y0, t_end)
+        history = build_history(plant, t, y, modes)
     else:
-        t, y, modes, events = _integrate_adaptive(plant, y0, t_end, method, rtol, max_step)
+        t, y, modes, events, segments = _integrate_adaptive(plant, y0, t_end, method, rtol,
+                                                            max_step)
+        history = with_peaks(plant, build_history(plant, t, y, modes), segments)
     bottomed = "bottom_out" in events
-    history = build_history(plant, t, y, modes)
     metrics = compute_metrics(plant, history, events, float(v0), bottomed)
     return LandingResult(history, metrics, events, method, bottomed, plant)
 
@@ -167,18 +186,20 @@ def _initial_mode(plant: Plant, y0: np.ndarray) -> str:
 
 def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
     evaluate = cached_network(plant)
-    t_parts, y_parts, mode_parts, found = [], [], [], {}
+    t_parts, y_parts, mode_parts, found, segments = [], [], [], {}, []
     t0, y, mode = 0.0, np.asarray(y0, dtype=float), _initial_mode(plant, y0)
     for _ in range(MAX_SEGMENTS):
         recorded = _recorded_events(plant, evaluate, mode)
         ending = _mode_events(plant, mode, evaluate)
         names = list(recorded) + list(ending)
         sol = solve_ivp(rhs(plant, mode, evaluate), (t0, t_end), y, method=method, rtol=rtol,
-                        atol=rtol * ATOL_SCALE, max_step=max_step,
+                        atol=rtol * ATOL_SCALE, max_step=max_step, dense_output=True,
                         events=list(recorded.values()) + list(ending.values()))
         if sol.status < 0:
             raise IntegrationError(f"integration ({method}) failed at t = {sol.t[-1]:.6g} s "
                                    f"(spool {mode}): {sol.message}")
+        first = sum(len(part) for part in t_parts)
+        segments.append(Segment(first, first + len(sol.t) - 1, mode, sol.sol))
         t_parts.append(sol.t)
         y_parts.append(sol.y)
         mode_parts.append([mode] * len(sol.t))
@@ -194,7 +215,65 @@ def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
         raise IntegrationError(f"spool contact chatters: more than {MAX_SEGMENTS} contact "
                                f"changes before t = {t0:.6g} s")
     return (np.concatenate(t_parts), np.concatenate(y_parts, axis=1),
-            sum(mode_parts, []), found)
+            sum(mode_parts, []), found, segments)
+
+
+def _peak_value(plant: Plant, column: str, state: np.ndarray, mode: str) -> float:
+    """The value of a PEAK_COLUMNS column at one state (|v_h| for the spool's speed)."""
+    if column == "spool_travel_m":
+        return float(state[2])
+    if column == "spool_velocity_m_s":
+        return abs(float(state[3]))
+    acc = accelerations(plant, float(state[0]), float(state[1]), float(state[2]),
+                        float(state[3]), mode)
+    if column == "force_N":
+        return float(acc[2][0]) * plant.area_m2
+    return 1.0 - float(acc[0]) / plant.gravity_m_s2
+
+
+def refine_peak(plant: Plant, segment: Segment, t: np.ndarray, i: int, column: str):
+    """The largest value of ``column`` between the samples beside sample ``i``, on the dense
+    output of ``segment`` (bounded Brent search, to PEAK_TIME_TOL_S).
+
+    Returns
+    -------
+    (float, ndarray) or None
+        Time in s and state of the peak; None when the samples' maximum is not inside the
+        bracket (a peak at a segment's end, such as touchdown or an impact).
+    """
+    lo, hi = max(i - 1, segment.first), min(i + 1, segment.last)
+    if hi - lo < 2:
+        return None
+    result = minimize_scalar(
+        lambda tau: -_peak_value(plant, column, segment.dense(tau), segment.mode),
+        bounds=(float(t[lo]), float(t[hi])), method="bounded",
+        options={"xatol": PEAK_TIME_TOL_S})
+    return float(result.x), np.asarray(segment.dense(result.x), dtype=float)
+
+
+def with_peaks(plant: Plant, history: pd.DataFrame, segments: list) -> pd.DataFrame:
+    """The history with one more row at the located peak of each PEAK_COLUMNS column.
+
+    The adaptive solver's steps are where its error control puts them, not at the peaks: a
+    flat maximum sampled by its steps reads low and its time moves with the tolerance. The row
+    is added only where the dense output beats the samples' maximum.
+    """
+    t = history["time_s"].to_numpy()
+    rows = []
+    for column in PEAK_COLUMNS:
+        values = history[column].to_numpy(dtype=float)
+        values = np.abs(values) if column == "spool_velocity_m_s" else values
+        i = int(np.argmax(values))
+        segment = next(s for s in segments if s.first <= i <= s.last)
+        peak = refine_peak(plant, segment, t, i, column)
+        if peak is not None and _peak_value(plant, column, peak[1], segment.mode) > values[i]:
+            rows.append((peak[0], peak[1], segment.mode))
+    if not rows:
+        return history
+    extra = build_history(plant, np.array([r[0] for r in rows]),
+                          np.array([r[1] for r in rows]).T, [r[2] for r in rows])
+    return pd.concat([history, extra], ignore_index=True).sort_values(
+        "time_s", kind="stable").reset_index(drop=True)
 
 
 def _integrate_rk4(plant, y0, t_end):

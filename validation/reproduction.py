@@ -82,7 +82,9 @@ def _checks_fixed(landings, reported):
             f"{SOURCE}, {where}", 0.05, unit="N", gating=False,
             note="contradicted by the paper's own data: at touchdown the variable damper has the "
                  "fixed d = 0.12 m geometry, and Table 2's 1404.5 kN with 81.2 % efficiency needs "
-                 "a 0.126 m stroke by energy conservation (docs/model.md, 'Table 2')"))
+                 "a 0.126 m stroke by energy conservation; no fixed chamber diameter of this "
+                 "buffer comes near it (hpbuffer consistency, [fixed_damper_family]; "
+                 "docs/model.md, 'Table 2')"))
         out.append(make_check(
             f"fixed_{name}_not_below_variable.force_max_N", "force_max_N", model, variable,
             "paper, Table 2 and Sec. 5: the fixed damper's maximum resistance is the higher",

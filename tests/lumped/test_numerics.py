@@ -1,4 +1,6 @@
 """Numerics of the integration: energy, momentum, tolerance convergence, RK4 vs adaptive."""
+import sys
+
 import numpy as np
 import pytest
 
@@ -41,10 +43,44 @@ def test_impulse_momentum_balance(reference):
     assert impulse == pytest.approx(momentum, abs=2e-3 * mass * 3.0)
 
 
-def test_metrics_converge_when_rtol_is_tightened(reference):
-    tight = lumped.simulate(BUFFER, rtol=1e-7, max_step=0.002)
-    for key in SCALAR_METRICS:
-        assert tight.metrics[key] == pytest.approx(reference.metrics[key], rel=1e-3), key
+def _numbers(metrics: dict) -> dict:
+    """Every metric as {name: number}: the per-passage Reynolds maxima flattened; the energy
+    residual (the integration's own error, which must fall with rtol) and the bottoming flag
+    left out."""
+    out = {}
+    for key, value in metrics.items():
+        if isinstance(value, dict):
+            out.update({f"{key}.{k}": v for k, v in value.items()})
+        elif key not in ("energy_residual", "bottomed_out"):
+            out[key] = value
+    return out
+
+
+@pytest.mark.parametrize("damper", ["variable", "fixed"])
+def test_every_metric_converges_when_rtol_is_tightened_tenfold(reference, damper):
+    """Issue 2, point 5: every metric moves by less than 0.1 % from rtol 1e-6 to 1e-7 (the
+    default max_step both times)."""
+    base = reference if damper == "variable" else lumped.simulate(BUFFER, damper=damper)
+    tight = lumped.simulate(BUFFER, damper=damper, rtol=1e-7)
+    numbers, tight_numbers = _numbers(base.metrics), _numbers(tight.metrics)
+    assert set(numbers) >= set(SCALAR_METRICS) | {"t_force_max_s", "spool_stroke_max_m",
+                                                   "spool_speed_max_m_s", "final_speed_m_s"}
+    for key, value in numbers.items():
+        assert tight_numbers[key] == pytest.approx(value, rel=1e-3, abs=1e-12), key
+    assert tight.metrics["energy_residual"] < base.metrics["energy_residual"]
+
+
+def test_force_peak_is_located_between_the_steps(reference, monkeypatch):
+    """The maximum force and its time against the steps alone of a solution sampled every
+    20 us (rtol 1e-8; a flat peak of curvature F''/F ~ 500 1/s^2 reads low by ~3e-8 there): the
+    default steps alone read it low by up to 0.1 % (the fixed dampers)."""
+    monkeypatch.setattr(sys.modules["lumped.simulate"], "PEAK_COLUMNS", ())
+    fine = lumped.simulate(BUFFER, rtol=1e-8, max_step=2e-5, t_end=0.3).history
+    i = int(fine["force_N"].idxmax())
+    assert reference.metrics["force_max_N"] == pytest.approx(fine["force_N"][i], rel=1e-5)
+    assert reference.metrics["t_force_max_s"] == pytest.approx(fine["time_s"][i], abs=2e-5)
+    assert reference.metrics["force_max_N"] == pytest.approx(
+        reference.history["force_N"].max(), rel=1e-15)
 
 
 def test_max_stroke_event_is_the_turning_point(reference):
