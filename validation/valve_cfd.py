@@ -173,9 +173,15 @@ def start_time_s(history, t_stroke_max_s: float, reynolds: float = TRANSIENT_STA
 
 
 def require_seated_spool(history, t0_s: float, t1_s: float) -> None:
-    """The fixed mesh needs the spool at rest on its stop over [t0, t1] (CaseError otherwise)."""
+    """The fixed mesh needs the spool at rest on its stop over [t0, t1] (CaseError otherwise).
+
+    The spool's contact changes only at the integrator's events, each a row of the history, so
+    the rows from the last one at or before t0 to t1 show every state of the window (a window
+    that opens between a moving row and the seat's row sees the moving one)."""
     h = unique_times(history)
-    w = h[(h["time_s"] >= t0_s) & (h["time_s"] <= t1_s)]
+    before = h["time_s"][h["time_s"] <= t0_s]
+    first = float(before.iloc[-1]) if len(before) else t0_s
+    w = h[(h["time_s"] >= first) & (h["time_s"] <= t1_s)]
     travel = float(np.max(np.abs(w["spool_travel_m"]))) if len(w) else 0.0
     speed = float(np.max(np.abs(w["spool_velocity_m_s"]))) if len(w) else 0.0
     if travel > SEATED_TOLERANCE_M or speed > 0.0:

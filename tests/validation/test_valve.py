@@ -189,6 +189,19 @@ def test_moving_spool_and_late_start_are_refused(trace_and_landing):
         valve_transient(buffer, landing, t_start_s=0.2, cells_across=4)
 
 
+def test_window_opening_just_before_the_spool_seats_is_refused():
+    """The nominal landing's spool lifts by 9 um and re-seats before t_max; a window that opens
+    1 us before the seat event (no history row between) still sees the moving spool."""
+    from validation.valve_cfd import require_seated_spool
+    landing = lumped.simulate(lumped.load_buffer())
+    t_seat = landing.events["spool_seats"][0]
+    t_max = landing.events["max_stroke"][0]
+    assert t_seat < t_max
+    with pytest.raises(CaseError, match="spool moves"):
+        require_seated_spool(landing.history, t_seat - 1e-6, t_max)
+    require_seated_spool(landing.history, t_seat, t_max)
+
+
 def test_valve_revolves_into_a_watertight_surface_with_the_fluid_volume(tmp_path):
     """Two solid islands (the plate's web between the flow hole and its slot, the spool body)
     and the spool's central plug become inward-facing shells: the surface's volume (facetting
