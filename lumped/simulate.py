@@ -7,6 +7,7 @@ stroke are recorded as events too; reaching the end of stroke ends the landing, 
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -16,7 +17,7 @@ from scipy.integrate import solve_ivp
 from scipy.optimize import minimize_scalar
 
 from lumped.errors import IntegrationError, ParameterError
-from lumped.metrics import compute_metrics
+from lumped.metrics import compute_metrics, is_settled
 from lumped.model import (Calibration, Plant, SpoolMode, accelerations, build_plant,
                           cached_network, impact, rhs, touchdown)
 from lumped.parameters import BufferParameters
@@ -28,19 +29,28 @@ RK4_STEP_S = 1.0e-3
 MAX_SEGMENTS = 5000
 ATOL_SCALE = np.array([1e-3, 1e-3, 1e-4, 1e-3, 1.0])  # m, m/s, m, m/s, J
 PEAK_COLUMNS = ("force_N", "overload_g", "spool_travel_m", "spool_velocity_m_s")
-"""History columns whose largest value (of |spool_velocity_m_s|) is located on the adaptive
-solution's dense output and added to the history as a row of its own."""
+"""History columns whose largest value (of |spool_velocity_m_s|) is located between the
+adaptive solver's steps and added to the history as a row of its own."""
 PEAK_TIME_TOL_S = 1e-8
+STATE_COLUMNS = ("stroke_m", "velocity_m_s", "spool_travel_m", "spool_velocity_m_s",
+                 "dissipated_J")
 
 
 @dataclass(frozen=True)
 class Segment:
     """One contact mode's part of an adaptive solution: its rows in the concatenated samples
-    (``first`` to ``last`` inclusive) and the solver's dense output over it."""
+    (``first`` to ``last`` inclusive) and ``dense(t0, y0, t1)``, the same integration re-run
+    over [t0, t1] with its dense output (cheaper than keeping the dense output of all steps)."""
     first: int
     last: int
     mode: str
     dense: object = field(repr=False)
+
+
+def _dense_between(fun, method, rtol, atol, max_step, t0, y0, t1):
+    """The solution from state ``y0`` at ``t0`` to ``t1`` as a callable of t (dense output)."""
+    return solve_ivp(fun, (t0, t1), y0, method=method, rtol=rtol, atol=atol,
+                     max_step=max_step, dense_output=True).sol
 
 
 @dataclass(frozen=True)
@@ -104,8 +114,20 @@ def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = Non
                                                             max_step)
         history = with_peaks(plant, build_history(plant, t, y, modes), segments)
     bottomed = "bottom_out" in events
+    if "max_stroke" not in events and not bottomed and not is_settled(plant, float(y[0, -1]),
+                                                                     bottomed):
+        # (an overdamped landing creeps to rest without turning back: settled, no event)
+        raise ParameterError(
+            f"t_end = {t_end:g} s ends before the maximum stroke (the buffer still moves at "
+            f"{float(y[1, -1]):.3g} m/s at {float(t[-1]):.4g} s); the metrics need the whole "
+            "compression: raise t_end")
     metrics = compute_metrics(plant, history, events, float(v0), bottomed)
     return LandingResult(history, metrics, events, method, bottomed, plant)
+
+
+RTOL_RANGE = (1e-10, 1e-2)
+"""Relative tolerances accepted: tighter than 1e-10 the steps fall towards round-off (scipy
+raises its floor and the solve may not end), looser than 1e-2 the metrics are not converged."""
 
 
 def _check_inputs(v0, t_end, method, rtol):
@@ -113,6 +135,9 @@ def _check_inputs(v0, t_end, method, rtol):
         if isinstance(value, bool) or not isinstance(value, (int, float)) \
                 or not math.isfinite(value) or value <= 0:
             raise ParameterError(f"{name} must be a positive number, got {value!r}")
+    if not RTOL_RANGE[0] <= rtol <= RTOL_RANGE[1]:
+        raise ParameterError(f"rtol must lie in [{RTOL_RANGE[0]:g}, {RTOL_RANGE[1]:g}], got "
+                             f"{rtol!r}")
     if method not in METHODS:
         raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
 
@@ -192,14 +217,16 @@ def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
         recorded = _recorded_events(plant, evaluate, mode)
         ending = _mode_events(plant, mode, evaluate)
         names = list(recorded) + list(ending)
-        sol = solve_ivp(rhs(plant, mode, evaluate), (t0, t_end), y, method=method, rtol=rtol,
-                        atol=rtol * ATOL_SCALE, max_step=max_step, dense_output=True,
+        fun = rhs(plant, mode, evaluate)
+        sol = solve_ivp(fun, (t0, t_end), y, method=method, rtol=rtol,
+                        atol=rtol * ATOL_SCALE, max_step=max_step,
                         events=list(recorded.values()) + list(ending.values()))
         if sol.status < 0:
             raise IntegrationError(f"integration ({method}) failed at t = {sol.t[-1]:.6g} s "
                                    f"(spool {mode}): {sol.message}")
         first = sum(len(part) for part in t_parts)
-        segments.append(Segment(first, first + len(sol.t) - 1, mode, sol.sol))
+        segments.append(Segment(first, first + len(sol.t) - 1, mode, functools.partial(
+            _dense_between, fun, method, rtol, rtol * ATOL_SCALE, max_step)))
         t_parts.append(sol.t)
         y_parts.append(sol.y)
         mode_parts.append([mode] * len(sol.t))
@@ -231,9 +258,11 @@ def _peak_value(plant: Plant, column: str, state: np.ndarray, mode: str) -> floa
     return 1.0 - float(acc[0]) / plant.gravity_m_s2
 
 
-def refine_peak(plant: Plant, segment: Segment, t: np.ndarray, i: int, column: str):
+def refine_peak(plant: Plant, segment: Segment, t: np.ndarray, states: np.ndarray, i: int,
+                column: str):
     """The largest value of ``column`` between the samples beside sample ``i``, on the dense
-    output of ``segment`` (bounded Brent search, to PEAK_TIME_TOL_S).
+    output of ``segment`` re-run from the sample before (bounded Brent search, to
+    PEAK_TIME_TOL_S; ``states``: the samples' states, one row each).
 
     Returns
     -------
@@ -244,11 +273,12 @@ def refine_peak(plant: Plant, segment: Segment, t: np.ndarray, i: int, column: s
     lo, hi = max(i - 1, segment.first), min(i + 1, segment.last)
     if hi - lo < 2:
         return None
+    dense = segment.dense(float(t[lo]), states[lo], float(t[hi]))
     result = minimize_scalar(
-        lambda tau: -_peak_value(plant, column, segment.dense(tau), segment.mode),
+        lambda tau: -_peak_value(plant, column, dense(tau), segment.mode),
         bounds=(float(t[lo]), float(t[hi])), method="bounded",
         options={"xatol": PEAK_TIME_TOL_S})
-    return float(result.x), np.asarray(segment.dense(result.x), dtype=float)
+    return float(result.x), np.asarray(dense(result.x), dtype=float)
 
 
 def with_peaks(plant: Plant, history: pd.DataFrame, segments: list) -> pd.DataFrame:
@@ -256,16 +286,17 @@ def with_peaks(plant: Plant, history: pd.DataFrame, segments: list) -> pd.DataFr
 
     The adaptive solver's steps are where its error control puts them, not at the peaks: a
     flat maximum sampled by its steps reads low and its time moves with the tolerance. The row
-    is added only where the dense output beats the samples' maximum.
+    is added only where the located peak beats the samples' maximum.
     """
     t = history["time_s"].to_numpy()
+    states = history[list(STATE_COLUMNS)].to_numpy(dtype=float)
     rows = []
     for column in PEAK_COLUMNS:
         values = history[column].to_numpy(dtype=float)
         values = np.abs(values) if column == "spool_velocity_m_s" else values
         i = int(np.argmax(values))
         segment = next(s for s in segments if s.first <= i <= s.last)
-        peak = refine_peak(plant, segment, t, i, column)
+        peak = refine_peak(plant, segment, t, states, i, column)
         if peak is not None and _peak_value(plant, column, peak[1], segment.mode) > values[i]:
             rows.append((peak[0], peak[1], segment.mode))
     if not rows:
