@@ -21,6 +21,10 @@ from scipy.optimize import brentq
 from flow2d.errors import MeshError
 from flow2d.geometry import Profile
 
+MAX_MESH_CELLS = 1_000_000
+"""Largest structured mesh (active and blocked cells) that build_mesh makes: beyond it the
+direct sparse solves need tens of GB."""
+
 
 class Cluster(str, Enum):
     """Where a graded interval puts its smallest cells."""
@@ -255,6 +259,12 @@ def build_mesh(profile: Profile, z_intervals, r_intervals) -> Mesh:
     z_lines, r_lines = profile.grid_lines()
     zn = node_lines(z_lines, z_intervals)
     rn = node_lines(r_lines, r_intervals)
+    cells = (len(zn) - 1) * (len(rn) - 1)
+    if cells > MAX_MESH_CELLS:
+        raise MeshError(f"the mesh would have {len(zn) - 1} x {len(rn) - 1} = {cells:,} cells, "
+                        f"more than {MAX_MESH_CELLS:,} (the domain spans "
+                        f"{zn[-1] - zn[0]:.4g} m in z and {rn[-1] - rn[0]:.4g} m in r at the "
+                        "requested resolution); shorten the passage or coarsen the mesh")
     zc, rc = 0.5 * (zn[:-1] + zn[1:]), 0.5 * (rn[:-1] + rn[1:])
     active = profile.contains(*np.meshgrid(zc, rc, indexing="ij"))
     zfn, rfn = _boundary_names(profile, active, zn, rn, zc, rc)

@@ -26,6 +26,7 @@ from flow2d.errors import CaseError
 from flow2d.geometry import Profile
 from flow2d.outline import edges, order_outline, rectilinear_polygon
 
+MAX_SNAP_FRACTION = 0.01  # a snap this large against the part's smallest extent merges corners
 # Snap tolerance relative to the part's bounding-box diagonal when snap_m is not given: well
 # above float32 round-off (6e-8), well below any real feature or slope.
 DEFAULT_SNAP_RELATIVE = 1e-6
@@ -167,6 +168,11 @@ def meridional_outline(path, axis=(0.0, 0.0, 1.0), origin=(0.0, 0.0, 0.0), snap_
             np.linalg.norm(mesh.extents))
         if not (math.isfinite(snap) and snap > 0.0):
             raise CaseError(f"snap_m must be a positive length, got {snap_m!r}")
+        size = float(np.min(mesh.extents))
+        if snap >= MAX_SNAP_FRACTION * size:
+            raise CaseError(f"snap_m = {snap:g} m is not small against the part (its smallest "
+                            f"extent is {size:.4g} m): it would merge the outline's corners; "
+                            f"give less than {MAX_SNAP_FRACTION * size:.3g} m")
         azimuth = default_azimuth(mesh, frame) if azimuth_rad is None else float(azimuth_rad)
         segments = half_plane_segments(mesh, frame, azimuth, snap)
         deviation = check_axisymmetric(mesh, frame, azimuth, segments, snap, axisymmetry_tol)

@@ -14,6 +14,9 @@ INERTANCE_SUFFIX = "_factor"
 MAX_INERTANCE_FACTOR = 10.0   # c far above 4/3 is a unit slip, not a calibration
 
 
+CALIBRATION_SECTIONS = ("provenance", "passages", "inertial", "inertance")
+
+
 def load_calibration(path: str | Path) -> Calibration:
     """Read a calibration file: ``[passages.<name>] factor = ...`` for names in PASSAGES, an
     optional ``[inertial] inner_holes_quadratic_Pa_s2_m6`` and an optional
@@ -31,6 +34,18 @@ def load_calibration(path: str | Path) -> Calibration:
         raw = tomllib.loads(path.read_text(encoding="utf-8"))
     except (FileNotFoundError, tomllib.TOMLDecodeError) as error:
         raise ParameterError(f"cannot read calibration file {path}: {error}") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as error:
+        raise ParameterError(f"cannot read calibration file {path}: not a TOML text file "
+                             f"({type(error).__name__})") from None
+    unknown = sorted(set(raw) - set(CALIBRATION_SECTIONS))
+    if unknown:
+        raise ParameterError(f"{path}: unknown section [{unknown[0]}] in a calibration file "
+                             f"(known: {', '.join(CALIBRATION_SECTIONS)}; is it a calibration "
+                             "file written by 'hpbuffer calibrate'?)")
+    if not any(raw.get(section) for section in CALIBRATION_SECTIONS[1:]):
+        raise ParameterError(f"{path}: no [passages.<name>], [inertial] or [inertance] entry in "
+                             "a calibration file (is it a calibration file written by "
+                             "'hpbuffer calibrate'?)")
     factors = []
     for name, table in raw.get("passages", {}).items():
         if name not in PASSAGES:

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import least_squares
 
+from lumped.errors import ParameterError
 from lumped.parameters import BufferParameters
 from lumped.reported import load_reported
 from lumped.simulate import simulate
@@ -34,7 +35,7 @@ TARGETS = (
     ("landing_3ms_variable", "p_lower_max_Pa", 0.05),
     ("landing_3ms_variable", "p_gas_max_Pa", 0.03),
 )
-FIT_T_END_S = 0.35
+FIT_T_END_S = 2.0  # the default landing: a trial parameter may stretch the compression
 
 
 @dataclass(frozen=True)
@@ -45,6 +46,12 @@ class FitResult:
     cost: float
     evaluations: int
     message: str
+    on_bound: tuple[str, ...] = ()
+
+    @property
+    def acceptable(self) -> bool:
+        """Every residual within its tolerance and no parameter held by its bound."""
+        return not self.on_bound and all(abs(r) <= 1.0 for r in self.residuals.values())
 
 
 def landing_metrics(buffer: BufferParameters, landing: str, t_end: float = FIT_T_END_S) -> dict:
@@ -54,8 +61,14 @@ def landing_metrics(buffer: BufferParameters, landing: str, t_end: float = FIT_T
     if damper == "fixed":
         diameter = float(landing.rsplit("_", 1)[1].replace("0p", "0."))
     v0 = 5.0 if "5ms" in landing else 3.0
-    return simulate(buffer, v0=v0, damper=damper, fixed_diameter_m=diameter,
-                    t_end=t_end).metrics
+    try:
+        return simulate(buffer, v0=v0, damper=damper, fixed_diameter_m=diameter,
+                        t_end=t_end).metrics
+    except ParameterError as error:
+        trial = ", ".join(f"[{s}] {k} = {getattr(getattr(buffer, s), k):.6g}" for s, k in FITTED)
+        raise ParameterError(f"fit: the {landing} landing with the trial {trial} ({buffer.path}) "
+                             f"fails: {error}; start the fit from a value nearer the paper's "
+                             "results") from None
 
 
 def _residuals(buffer: BufferParameters, reported: dict) -> dict:
@@ -88,8 +101,10 @@ def fit_buffer(buffer: BufferParameters, reported: dict | None = None,
                              diff_step=1e-4, verbose=verbose)
     fitted = with_params(solution.x)
     values = {f"[{s}] {k}": float(math.exp(v)) for (s, k), v in zip(keys, solution.x)}
+    on_bound = tuple(f"[{s}] {k}" for (s, k), active in zip(keys, solution.active_mask)
+                     if active != 0)
     return FitResult(fitted, values, _residuals(fitted, reported), float(solution.cost),
-                     int(solution.nfev), str(solution.message))
+                     int(solution.nfev), str(solution.message), on_bound)
 
 
 def write_fit_report(result: FitResult, path: Path, version: str) -> None:

@@ -32,3 +32,11 @@ def column_pressure(initial_pressure_Pa: float, column_length_m: float, stroke_m
     V_a = A_a (l_a0 - x)), in Pa."""
     return polytropic_pressure(initial_pressure_Pa, column_length_m,
                                column_length_m - stroke_m, polytropic_index)
+
+
+def column_stroke(initial_pressure_Pa: float, column_length_m: float, pressure_Pa: float,
+                  polytropic_index: float) -> float:
+    """Stroke in m at which the column of :func:`column_pressure` reaches ``pressure_Pa``:
+    x = l_a0 (1 - (P0 / P)^(1/n)) (eq. 8 inverted)."""
+    return column_length_m * (1.0 - (initial_pressure_Pa / pressure_Pa)
+                              ** (1.0 / polytropic_index))

@@ -4,7 +4,13 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from lumped.gas import column_stroke
 from lumped.model import Plant, gas_energy, mechanical_energy, oil_kinetic_energy
+
+SETTLED_TOLERANCE = 1e-3
+"""Largest relative distance of the last stroke from the exact static stroke for a landing to
+count as settled (its static metrics are NaN otherwise, with ``settled`` False)."""
+STATIC_KEYS = ("stroke_static_m", "force_static_N", "p_static_Pa")
 
 REYNOLDS_COLUMNS = ("re_inner_holes", "re_flow_hole", "re_spool_holes", "re_annulus",
                     "re_one_way_valve")
@@ -15,7 +21,8 @@ def compute_metrics(plant: Plant, history: pd.DataFrame, events: dict, v0: float
     """All metrics of one landing (keys carry their units).
 
     The compression stroke ends at the ``max_stroke`` event (v = 0); static values are those
-    at the end of the history.
+    at the end of the history when it has settled (``settled``: the last stroke within
+    SETTLED_TOLERANCE of :func:`static_stroke_m`, not bottomed out); otherwise they are NaN.
     """
     t = history["time_s"].to_numpy()
     x = history["stroke_m"].to_numpy()
@@ -47,7 +54,25 @@ def compute_metrics(plant: Plant, history: pd.DataFrame, events: dict, v0: float
         "bottomed_out": bool(bottomed_out),
         "final_speed_m_s": float(abs(history["velocity_m_s"].iloc[-1])),
     }
+    metrics["settled"] = is_settled(plant, float(x[-1]), bottomed_out)
+    if not metrics["settled"]:
+        metrics.update({key: float("nan") for key in STATIC_KEYS})
     return metrics
+
+
+def is_settled(plant: Plant, last_stroke_m: float, bottomed_out: bool) -> bool:
+    """Whether a landing has come to rest: not bottomed out and its last stroke within
+    SETTLED_TOLERANCE of :func:`static_stroke_m`."""
+    rest = static_stroke_m(plant)
+    return (not bottomed_out) and abs(last_stroke_m - rest) <= SETTLED_TOLERANCE * rest
+
+
+def static_stroke_m(plant: Plant) -> float:
+    """Exact stroke at rest, in m: every chamber at the gas pressure W / A_eff that carries the
+    weight W = (m_r + m_n + m_h) g (eq. 8 inverted)."""
+    weight = (plant.mass_body_kg + plant.mass_spool_kg) * plant.gravity_m_s2
+    return column_stroke(plant.p0_Pa, plant.column_m, weight / plant.area_m2,
+                         plant.polytropic_index)
 
 
 def efficiency(plant: Plant, events: dict, history: pd.DataFrame, stroke_max_m: float,

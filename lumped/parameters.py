@@ -168,6 +168,9 @@ def load_buffer(path: str | Path = DEFAULT_BUFFER_PATH) -> BufferParameters:
         raw = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise ParameterError(f"parameter file not found: {path}") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as error:
+        raise ParameterError(f"{path}: cannot be read as a TOML text file "
+                             f"({type(error).__name__})") from None
     except tomllib.TOMLDecodeError as error:
         raise ParameterError(f"{path}: not valid TOML: {error}") from None
     unknown = sorted(set(raw) - set(SCHEMA))
@@ -248,6 +251,9 @@ def _check_all_values(buffer, path):
                 _coerce(value, kind, f"[{name}] {key}", path)
 
 
+POLYTROPIC_MAX = 5.0 / 3.0
+
+
 def _check_geometry(b: BufferParameters, path: str) -> None:
     """Reject impossible geometries with one message naming the keys and the file."""
     guide = b.annulus.spool_guide_diameter_m
@@ -262,6 +268,32 @@ def _check_geometry(b: BufferParameters, path: str) -> None:
     if b.annulus.chamber_small_diameter_m > b.annulus.chamber_large_diameter_m:
         raise GeometryError(f"{path}: [annulus] chamber_small_diameter_m exceeds "
                             "chamber_large_diameter_m")
+    inner, outer = b.cylinders.inner_cylinder_bore_m, b.cylinders.outer_cylinder_bore_m
+    if inner >= outer:
+        raise GeometryError(f"{path}: [cylinders] inner_cylinder_bore_m = {inner} m is not "
+                            f"smaller than outer_cylinder_bore_m = {outer} m: the inner "
+                            "cylinder slides inside the outer one")
+    for label, bore in bores.items():
+        if bore >= inner:
+            raise GeometryError(f"{path}: {label} = {bore} m is not smaller than [cylinders] "
+                                f"inner_cylinder_bore_m = {inner} m: the annular chamber lies "
+                                "inside the inner cylinder")
+    plate = math.pi * inner**2 / 4.0
+    holes = sum(getattr(b, name).count * math.pi * getattr(b, name).diameter_m**2 / 4.0
+                for name in ("inner_holes", "flow_hole"))
+    if holes >= plate:
+        raise GeometryError(f"{path}: [inner_holes] and [flow_hole] open {holes:.4g} m^2, not "
+                            f"less than the inner cylinder's bore area {plate:.4g} m^2 (count "
+                            "x diameter_m too large)")
+    spool_holes = b.spool_holes.count * math.pi * b.spool_holes.diameter_m**2 / 4.0
+    if spool_holes >= math.pi * b.spool.upper_end_diameter_m**2 / 4.0:
+        raise GeometryError(f"{path}: [spool_holes] count x diameter_m open {spool_holes:.4g} "
+                            "m^2, not less than the spool's area ([spool] upper_end_diameter_m)")
+    n = b.gas.polytropic_index
+    if not 1.0 < n <= POLYTROPIC_MAX:
+        raise ParameterError(f"{path}: [gas] polytropic_index = {n} lies outside (1, "
+                             f"{POLYTROPIC_MAX:.4g}] (above isothermal, up to monatomic "
+                             "adiabatic; nitrogen 1.0-1.4)")
     if b.spool.upper_end_diameter_m >= b.cylinders.inner_cylinder_bore_m:
         raise GeometryError(f"{path}: [spool] upper_end_diameter_m is not smaller than "
                             "[cylinders] inner_cylinder_bore_m: the spool is wider than its bore")
@@ -278,6 +310,6 @@ def _check_geometry(b: BufferParameters, path: str) -> None:
         raise GeometryError(f"{path}: [damping_valve] spool_pocket_diameter_m = {pocket} m is not "
                             f"smaller than [annulus] spool_guide_diameter_m = {guide} m: the "
                             "spool's wall would vanish")
-    for name in ("inner_holes", "spool_holes", "one_way_valve"):
+    for name in ("inner_holes", "flow_hole", "spool_holes", "one_way_valve"):
         if getattr(b, name).diameter_m >= b.spool.upper_end_diameter_m:
             raise GeometryError(f"{path}: [{name}] diameter_m is not smaller than the spool")

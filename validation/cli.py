@@ -3,11 +3,13 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import pkgutil
 import sys
 
-from validation import commands
 from lumped.errors import LumpedError
+from validation import commands
+from validation.outputs import OutputError
 
 try:  # flow2d may be absent while it is being built
     from flow2d.errors import Flow2DError
@@ -15,7 +17,7 @@ except ImportError:  # pragma: no cover
     class Flow2DError(Exception):
         pass
 
-REPORTED_ERRORS = (LumpedError, Flow2DError)
+REPORTED_ERRORS = (LumpedError, Flow2DError, OutputError)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -40,6 +42,15 @@ def main(argv: list[str] | None = None) -> int:
         return int(args.func(args) or 0)
     except REPORTED_ERRORS as error:
         print(f"hpbuffer {args.command}: error: {error}", file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # the reader (e.g. `| head`) closed the pipe: stop quietly
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
+    except OSError as error:  # a path that cannot be read or written: name it, no traceback
+        where = error.filename if error.filename is not None else "output"
+        print(f"hpbuffer {args.command}: error: {where}: {error.strerror or error}",
+              file=sys.stderr)
         return 2
 
 

@@ -2,12 +2,12 @@
 question: the numbers that docs/model.md and the report quote (``hpbuffer consistency``)."""
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
 from lumped import BufferParameters, simulate
 from lumped.metrics import REYNOLDS_COLUMNS
+from lumped.gas import column_stroke
 from lumped.model import build_plant
 from lumped.passages import annulus_conductance_kernel, annulus_resistance
 from lumped.reported import load_reported
@@ -29,8 +29,8 @@ def paper_energy_numbers(buffer: BufferParameters) -> dict:
     bound_3 = landing_3 / (p3["force_max_N"] * p3["stroke_max_m"])
     stroke_fixed = 0.5 * mass * 9.0 / (fixed["efficiency"] * fixed["force_max_N"] - mass * g)
     p_gas_fixed = fixed["force_max_N"] / plant.area_m2
-    ratio = (p_gas_fixed / plant.p0_Pa) ** (1 / plant.polytropic_index)
-    stroke_gas_fixed = plant.column_m * (1 - 1 / ratio)
+    stroke_gas_fixed = column_stroke(plant.p0_Pa, plant.column_m, p_gas_fixed,
+                                     plant.polytropic_index)
     five = paper["landing_5ms_variable"]
     landing_5_end = 0.5 * mass * 25.0 + mass * g * plant.stroke_end_m
     force_5 = five["p_oil_max_Pa"] * plant.area_m2
@@ -136,7 +136,8 @@ def fixed_damper_family(buffer: BufferParameters, v0_m_s: float = 3.0,
 
 def laminar_validity(result) -> dict:
     """Per passage: largest Re, Re at the maximum stroke, and the share of the compression
-    stroke (by stroke length) where Re exceeds the laminar limit."""
+    stroke (by stroke length) where Re exceeds the laminar limit; ``laminar_after_stroke_m``
+    is None where the passage never turns laminar in the compression."""
     h = result.history
     t_max = result.metrics["t_stroke_max_s"]
     compression = h[h["time_s"] <= t_max]
@@ -147,7 +148,7 @@ def laminar_validity(result) -> dict:
         re = compression[col].to_numpy()
         turbulent = re > LAMINAR_LIMIT_HOLE
         share = float(np.sum(np.diff(x)[turbulent[1:]])) / float(x[-1] - x[0])
-        laminar_from = float(x[np.argmax(~turbulent)]) if (~turbulent).any() else math.nan
+        laminar_from = float(x[np.argmax(~turbulent)]) if (~turbulent).any() else None
         out[col[3:]] = {
             "re_max": float(h[col].max()),
             "re_at_max_stroke": float(h[col].iloc[i_peak]),

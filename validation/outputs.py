@@ -10,15 +10,80 @@ from contextlib import contextmanager
 from pathlib import Path
 
 
+OUTPUT_MARKER = ".hpbuffer-output"
+"""File that every output folder of hpbuffer carries: only such a folder (or an empty one) is
+ever replaced."""
+
+
+class OutputError(Exception):
+    """An output path that hpbuffer must not write: it names the path and why."""
+
+
+def check_output_folder(target: str | Path) -> Path:
+    """The resolved ``target`` if hpbuffer may replace it: absent, empty, or an earlier output
+    of hpbuffer (it holds OUTPUT_MARKER).
+
+    Raises
+    ------
+    OutputError
+        ``target`` is a file, or a folder with files that hpbuffer did not write (a folder such
+        as ``.`` or a home directory is never deleted).
+    """
+    target = Path(target).resolve()
+    if target.exists() and not target.is_dir():
+        raise OutputError(f"{target}: exists and is not a folder; choose a folder for --out")
+    if target.is_dir() and any(target.iterdir()) and not (target / OUTPUT_MARKER).is_file():
+        raise OutputError(f"{target}: the folder holds files that hpbuffer did not write (no "
+                          f"{OUTPUT_MARKER}); --out replaces its folder whole, so choose a new "
+                          "or empty folder")
+    return target
+
+
+FIELD_SUFFIXES = (".vtu", ".vtk")
+FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
+SURFACE_SUFFIXES = (".stl", ".glb", ".gltf", ".ply", ".obj", ".off")
+
+
+def check_output_file(path: str | Path | None, option: str, suffixes: tuple[str, ...]) -> None:
+    """Before any work: an output file's folder must exist, the path must not be a folder,
+    and its suffix must be one that the writer knows (None: the option was not given).
+
+    Raises
+    ------
+    OutputError
+        Naming ``option`` and the path.
+    """
+    if path is None:
+        return
+    path = Path(path)
+    if path.is_dir():
+        raise OutputError(f"{option} {path}: is a folder; give a file name ending in "
+                          f"{' or '.join(suffixes)}")
+    if path.suffix.lower() not in suffixes:
+        raise OutputError(f"{option} {path}: unknown format {path.suffix or '(no suffix)'}; "
+                          f"use {', '.join(suffixes)}")
+    if not path.resolve().parent.is_dir():
+        raise OutputError(f"{option} {path}: the folder {path.resolve().parent} does not exist")
+
+
 @contextmanager
 def staged_directory(target: str | Path):
     """Yield a temporary folder; on success it replaces ``target`` whole, on failure the
-    previous ``target`` is left untouched and the temporary folder removed."""
-    target = Path(target).resolve()
-    target.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+    previous ``target`` is left untouched and the temporary folder removed.
+
+    ``target`` must pass :func:`check_output_folder` (checked before anything is written);
+    the new folder carries OUTPUT_MARKER."""
+    target = check_output_folder(target)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+    except OSError as error:
+        raise OutputError(f"{target}: cannot write there ({error.strerror or error})") from None
     try:
         yield tmp
+        (tmp / OUTPUT_MARKER).write_text("written by hpbuffer; replaced whole by the next run "
+                                         "with this --out\n", encoding="utf-8")
+        os.chmod(tmp, 0o755)
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise

@@ -21,6 +21,7 @@ from pathlib import Path
 import pandas as pd
 
 import lumped
+from lumped.errors import ParameterError
 from lumped.gas import column_pressure, polytropic_energy
 
 from validation.checks import Check, judge, make_check
@@ -102,8 +103,35 @@ def reference_path(name: str, folder: Path = REGRESSION_DIR) -> Path:
 
 
 def load(name: str, folder: Path = REGRESSION_DIR) -> dict:
-    """The stored reference set (raises FileNotFoundError if absent)."""
-    return json.loads(reference_path(name, folder).read_text(encoding="utf-8"))
+    """The stored reference set, checked.
+
+    Raises
+    ------
+    FileNotFoundError
+        No stored set.
+    ParameterError
+        Not JSON, or without its parameters' sha256 or its quantities, or a quantity without a
+        finite value and a finite positive tolerance (the message names the file and entry).
+    """
+    path = reference_path(name, folder)
+    try:
+        stored = json.loads(path.read_text(encoding="utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as error:
+        raise ParameterError(f"{path}: not a regression reference (not JSON: {error})") from None
+    if not isinstance(stored, dict) or not isinstance(stored.get("quantities"), dict) \
+            or not isinstance(stored.get("parameters"), dict) \
+            or "sha256" not in stored["parameters"]:
+        raise ParameterError(f"{path}: not a regression reference (needs 'parameters' with "
+                             "'sha256' and 'quantities'); rewrite it with 'hpbuffer regress "
+                             "--update'")
+    for key, entry in stored["quantities"].items():
+        value = entry.get("value") if isinstance(entry, dict) else None
+        tolerance = entry.get("tolerance") if isinstance(entry, dict) else None
+        if not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+                   for x in (value, tolerance)) or tolerance <= 0 or "kind" not in entry:
+            raise ParameterError(f"{path}: quantity {key!r} needs a finite 'value', a finite "
+                                 "positive 'tolerance' and a 'kind'")
+    return stored
 
 
 def stored_quantities(stored: dict) -> dict[str, Quantity]:
@@ -156,7 +184,10 @@ def update(name: str, buffer, version: str, results: dict | None = None,
     """Recompute and rewrite a reference set; returns the diff against the previous one."""
     new = compute(name, buffer, results)
     path = reference_path(name, folder)
-    old = stored_quantities(json.loads(path.read_text())) if path.is_file() else {}
+    try:
+        old = stored_quantities(load(name, folder))
+    except (FileNotFoundError, ParameterError):  # no usable previous set: nothing to diff
+        old = {}
     write_text_atomic(path, json.dumps(to_jsonable(document(name, buffer, new, version)),
                                        indent=2) + "\n")
     return diff_frame(old, new)
@@ -258,6 +289,9 @@ def regression_section(ctx) -> Section:
             stored = load(name)
         except FileNotFoundError:
             missing.append(f"no stored reference {name}.json (run 'hpbuffer regress --update')")
+            continue
+        except ParameterError as error:
+            missing.append(f"{error}")
             continue
         if stored["parameters"]["sha256"] != sha or ctx.calibration is not None:
             missing.append(f"{name}: this run's parameters or calibration differ from those that "

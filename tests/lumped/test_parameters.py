@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 import lumped
 from lumped import GeometryError, ParameterError, load_buffer, simulate
+from lumped.metrics import STATIC_KEYS
 
 DATA = Path(lumped.DEFAULT_BUFFER_PATH)
 
@@ -96,12 +97,20 @@ def test_valid_parameters_never_give_a_silent_nan(v0, mass, viscosity, hole, gui
     buffer = BUFFER.with_values({("oil", "viscosity_Pa_s"): viscosity,
                                  ("inner_holes", "diameter_m"): hole,
                                  ("annulus", "spool_guide_diameter_m"): guide})
-    result = simulate(buffer, v0=v0, mass=mass, damper=damper, t_end=0.6)
+    try:
+        result = simulate(buffer, v0=v0, mass=mass, damper=damper, t_end=0.6)
+    except ParameterError as error:  # a slow compression: one clear error naming t_end
+        assert "t_end = 0.6 s ends before the maximum stroke" in str(error)
+        return
     numeric = result.history.drop(columns=["spool_mode"]).to_numpy(dtype=float)
     assert np.all(np.isfinite(numeric))
+    flagged = () if result.metrics["settled"] else STATIC_KEYS   # NaN only with settled False
     for key, value in result.metrics.items():
         values = value.values() if isinstance(value, dict) else [value]
-        assert all(math.isfinite(float(v)) for v in values), key
+        if key in flagged:
+            assert all(math.isnan(float(v)) for v in values), key
+        else:
+            assert all(math.isfinite(float(v)) for v in values), key
     assert result.metrics["stroke_max_m"] <= buffer.cylinders.stroke_end_m + 1e-9
     assert result.bottomed_out == (result.metrics["stroke_max_m"]
                                    >= buffer.cylinders.stroke_end_m - 1e-9)

@@ -63,7 +63,7 @@ def test_compare_paper_table_and_exit_status():
 
 def test_sweep_writes_csv(tmp_path):
     out = tmp_path / "sweep.csv"
-    assert main(["sweep", "--count", "6", "--jobs", "1", "--no-progress", "--t-end", "0.5",
+    assert main(["sweep", "--count", "6", "--jobs", "1", "--no-progress",
                  "--out", str(out)]) == 0
     table = pd.read_csv(out)
     assert len(table) == 6

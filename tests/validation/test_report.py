@@ -13,6 +13,8 @@ import matplotlib.pyplot as plt
 import pandas as pd
 import pytest
 
+from validation.outputs import OUTPUT_MARKER
+
 from validation import report as report_module
 from validation.cli import main
 from validation.report_sections import buffer_section
@@ -148,6 +150,7 @@ def test_failing_run_leaves_the_previous_report_intact(tmp_path, monkeypatch):
     out = tmp_path / "report"
     out.mkdir()
     (out / "index.html").write_text("previous")
+    (out / OUTPUT_MARKER).write_text("an earlier report")  # written by hpbuffer
 
     def broken_stage(ctx):
         raise RuntimeError("stage failed")
@@ -164,6 +167,7 @@ def test_successful_run_replaces_the_previous_report(tmp_path, monkeypatch):
     out = tmp_path / "report"
     out.mkdir()
     (out / "stale.txt").write_text("old")
+    (out / OUTPUT_MARKER).write_text("an earlier report")  # written by hpbuffer
     monkeypatch.setattr(report_module, "STAGES", (("buffer", buffer_section),))
     report, _ = report_module.run_report(out, quick=True, stream=sys.stderr)
     assert not (out / "stale.txt").exists()

@@ -92,7 +92,10 @@ def _check_options(args) -> None:
 def run(args: argparse.Namespace) -> int:
     from validation.passage_cfd import check_times, instant_state, solve_instant, window_times
 
+    from validation.outputs import check_output_folder
+
     _check_options(args)
+    check_output_folder(args.out)  # before minutes of CFD, not after
     buffer = load_buffer(args.params)
     calibration = load_calibration(args.calibration) if args.calibration else None
     landing = simulate(buffer, v0=args.v0, calibration=calibration)

@@ -54,7 +54,8 @@ def run(args: argparse.Namespace) -> int:
         print(f"[{group}]")
         for key, value in values.items():
             if isinstance(value, dict):
-                inner = ", ".join(f"{k} = {v:.4g}" for k, v in value.items())
+                inner = ", ".join(f"{k} = {'never' if v is None else format(v, '.4g')}"
+                                  for k, v in value.items())
                 print(f"  {key}: {inner}")
             else:
                 print(f"  {key} = {value:.6g}")

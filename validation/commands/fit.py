@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from importlib.metadata import version
 from pathlib import Path
 
@@ -34,6 +35,14 @@ def run(args: argparse.Namespace) -> int:
     print("residuals (in tolerances):")
     for name, value in fit.residuals.items():
         print(f"  {name:45s} {value:+.3f}")
+    if not fit.acceptable:
+        why = [f"{name} ends on its bound" for name in fit.on_bound] + [
+            f"{name} is {value:+.3g} tolerances off" for name, value in fit.residuals.items()
+            if abs(value) > 1.0]
+        print(f"hpbuffer fit: error: the fit does not reproduce the paper within its "
+              f"tolerances ({'; '.join(why)}){'; nothing written' if args.write else ''}",
+              file=sys.stderr)
+        return 1
     if args.write:
         fitted = {key: getattr(getattr(fit.buffer, key[0]), key[1]) for key in FITTED}
         update_values(args.params, {**derived, **fitted})

@@ -18,6 +18,8 @@ from flow2d.stl_case import DEFAULT_CELLS_ACROSS
 from flow2d.stl_profile import DEFAULT_AXISYMMETRY_TOL, InletEnd
 from lumped import DEFAULT_BUFFER_PATH
 from validation.commands import add_oil_options
+from validation.outputs import (FIELD_SUFFIXES, FIGURE_SUFFIXES, SURFACE_SUFFIXES,
+                                check_output_file)
 
 
 def register(subparsers) -> None:
@@ -86,6 +88,7 @@ def _export_passage(args) -> int:
                         f"got {args.passage!r}")
     if not args.out:
         raise CaseError("--passage needs --out FILE (.stl, .glb, ...)")
+    check_output_file(args.out, "--out", SURFACE_SUFFIXES)
     buffer = load_buffer(args.params)
     if args.passage == VALVE_NAME:
         from validation.valve_cfd import valve_geometry
@@ -110,6 +113,13 @@ def _check_solve_options(args) -> None:
                             f"got {value!r}")
     if args.cells_across < 2:
         raise CaseError(f"--cells-across must be >= 2, got {args.cells_across}")
+    for option in ("snap", "stair_step"):
+        value = getattr(args, option)
+        if value is not None and not (math.isfinite(value) and value > 0.0):
+            raise CaseError(f"--{option.replace('_', '-')} must be a positive length in m, "
+                            f"got {value!r}")
+    check_output_file(args.vtk, "--vtk", FIELD_SUFFIXES)
+    check_output_file(args.plot, "--plot", FIGURE_SUFFIXES)
 
 
 def _solve_stl(args) -> int:

@@ -10,6 +10,7 @@ from flow2d.cases import CHAMBER_SIZE_IN_HOLE_RADII, orifice_case, run as run_ca
 from flow2d.errors import CaseError
 from lumped.passages import hagen_poiseuille_resistance
 from validation.commands import add_oil_options
+from validation.outputs import FIELD_SUFFIXES, FIGURE_SUFFIXES, check_output_file
 from validation.references import sampson_poiseuille_resistance
 
 # Coarser meshes of a GCI study: cells per hole radius divided by sqrt(2) and by 2.
@@ -53,6 +54,8 @@ def _check_inputs(args) -> None:
         raise CaseError(f"--chamber-radius ({args.chamber_radius}) must exceed --radius ({args.radius})")
     if args.refine < 0:
         raise CaseError(f"--refine must be >= 0, got {args.refine}")
+    check_output_file(args.vtk, "--vtk", FIELD_SUFFIXES)
+    check_output_file(args.plot, "--plot", FIGURE_SUFFIXES)
 
 
 def _case(args, cells_per_radius=None):

@@ -5,7 +5,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from lumped import DEFAULT_BUFFER_PATH, METHODS, load_buffer, simulate
+from lumped import DEFAULT_BUFFER_PATH, METHODS, ParameterError, load_buffer, simulate
 from lumped.calibration import load_calibration
 from validation.outputs import dumps, staged_directory
 
@@ -36,13 +36,31 @@ def register(subparsers) -> None:
     parser.set_defaults(func=run)
 
 
+LANDING_OPTIONS = {"v0": ("--v0", 3.0), "mass": ("--mass", None),
+                   "damper": ("--damper", "variable"), "t_end": ("--t-end", 2.0),
+                   "out": ("--out", None), "json": ("--json", False)}
+"""Options of one landing that --compare-paper (the paper's own landings) does not take."""
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.compare_paper:
+        given = [flag for key, (flag, default) in LANDING_OPTIONS.items()
+                 if getattr(args, key) != default]
+        if given:
+            verb = "does" if len(given) == 1 else "do"
+            raise ParameterError(f"--compare-paper runs the paper's own landings (3 and 5 m/s, "
+                                 f"both dampers); {', '.join(given)} {verb} not apply to it")
     buffer = load_buffer(args.params)
     calibration = load_calibration(args.calibration) if args.calibration else None
     if args.compare_paper:
         return _compare_paper(buffer, calibration, args)
     result = simulate(buffer, v0=args.v0, mass=args.mass, damper=args.damper, t_end=args.t_end,
                       method=args.method, rtol=args.rtol, calibration=calibration)
+    if not result.metrics["settled"] and not result.bottomed_out:
+        print(f"WARNING: the landing has not settled by t_end = {args.t_end:g} s (stroke "
+              f"{result.history['stroke_m'].iloc[-1]:.5g} m, speed "
+              f"{result.metrics['final_speed_m_s']:.3g} m/s); the static metrics are NaN: "
+              "raise --t-end", file=sys.stderr)
     if args.out:
         _write_outputs(args.out, buffer, result, calibration, args)
     if args.json:

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 import time
@@ -41,10 +42,13 @@ def register(subparsers) -> None:
 def design(count: int, v0_range, mass_range, seed: int = 0) -> np.ndarray:
     """(count, 2) array of (v0 in m/s, mass in kg) on a scrambled Halton sequence."""
     for name, (low, high) in (("--v0-range", v0_range), ("--mass-range", mass_range)):
-        if not 0 < low < high:
-            raise ParameterError(f"{name} must be two positive numbers MIN < MAX")
+        if not (math.isfinite(low) and math.isfinite(high) and 0 < low < high):
+            raise ParameterError(f"{name} must be two finite positive numbers MIN < MAX, got "
+                                 f"{low!r} {high!r}")
     if count < 1:
         raise ParameterError("--count must be at least 1")
+    if seed < 0:
+        raise ParameterError(f"--seed must be a whole number >= 0, got {seed!r}")
     unit = qmc.Halton(d=2, seed=seed).random(count)
     return qmc.scale(unit, [v0_range[0], mass_range[0]], [v0_range[1], mass_range[1]])
 
@@ -86,8 +90,19 @@ def run_sweep(params: Path, points: np.ndarray, damper: str, t_end: float, jobs:
     return pd.DataFrame(rows)
 
 
+def check_out_file(out: Path) -> None:
+    """The CSV's path must name a file in an existing folder (ParameterError otherwise)."""
+    if out.is_dir():
+        raise ParameterError(f"--out {out}: is a folder; give the CSV file's path")
+    if not out.parent.is_dir():
+        raise ParameterError(f"--out {out}: the folder {out.parent} does not exist")
+
+
 def run(args: argparse.Namespace) -> int:
     load_buffer(args.params)  # one clear error before any worker starts
+    if args.jobs < 1:
+        raise ParameterError(f"--jobs must be at least 1, got {args.jobs}")
+    check_out_file(args.out)
     points = design(args.count, args.v0_range, args.mass_range, args.seed)
     start = time.perf_counter()
     table = run_sweep(args.params, points, args.damper, args.t_end, args.jobs,
@@ -97,6 +112,8 @@ def run(args: argparse.Namespace) -> int:
     table.to_csv(tmp, index=False)
     os.replace(tmp, args.out)
     bottomed = int(table["bottomed_out"].sum())
-    print(f"{len(table)} landings in {wall:.1f} s ({args.jobs} jobs); {bottomed} bottomed out; "
+    unsettled = int((~table["settled"] & ~table["bottomed_out"]).sum())
+    print(f"{len(table)} landings in {wall:.1f} s ({args.jobs} jobs); {bottomed} bottomed out "
+          f"and {unsettled} not settled by --t-end (static columns empty for both); "
           f"wrote {args.out}")
     return 0

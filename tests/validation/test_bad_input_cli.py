@@ -1,0 +1,240 @@
+"""Bad input and unsafe output: one clear error naming the option, file or step, and earlier
+results (or a user's own files) left intact. Physics references where a number is checked:
+the static stroke of eq. 8 at the weight's pressure, and the weight against the gas preload."""
+import json
+import math
+import shutil
+from pathlib import Path
+
+import pytest
+
+import lumped
+from flow2d.errors import MeshError
+from lumped import GeometryError, ParameterError
+from lumped.calibration import load_calibration
+from validation.cli import main
+from validation.outputs import OUTPUT_MARKER, OutputError, staged_directory
+
+ROOT = Path(__file__).resolve().parents[2]
+BUFFER_TOML = ROOT / "data" / "buffer.toml"
+
+
+def _one_error_line(capsys, *needles):
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    for needle in needles:
+        assert needle in err[0], err[0]
+    return err[0]
+
+
+def _edited(tmp_path, old, new, name="buffer.toml"):
+    text = BUFFER_TOML.read_text()
+    assert old in text
+    path = tmp_path / name
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+# --- output folders --------------------------------------------------------------------------
+
+def test_out_never_replaces_a_folder_that_hpbuffer_did_not_write(tmp_path, capsys):
+    folder = tmp_path / "thesis"
+    folder.mkdir()
+    (folder / "chapter1.txt").write_text("mine")
+    assert main(["simulate", "--out", str(folder)]) == 2
+    _one_error_line(capsys, str(folder), OUTPUT_MARKER)
+    assert (folder / "chapter1.txt").read_text() == "mine"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["thesis"]  # no stray temp folder
+
+
+def test_out_refuses_a_file_and_keeps_it(tmp_path, capsys):
+    target = tmp_path / "notes.txt"
+    target.write_text("mine")
+    assert main(["simulate", "--out", str(target)]) == 2
+    _one_error_line(capsys, "notes.txt", "not a folder")
+    assert target.read_text() == "mine"
+
+
+def test_out_replaces_its_own_earlier_output_and_marks_it(tmp_path):
+    out = tmp_path / "run"
+    with staged_directory(out) as tmp:
+        (tmp / "a.csv").write_text("1")
+    assert (out / OUTPUT_MARKER).is_file()
+    with staged_directory(out) as tmp:
+        (tmp / "b.csv").write_text("2")
+    assert sorted(p.name for p in out.iterdir()) == sorted([OUTPUT_MARKER, "b.csv"])
+    with pytest.raises(RuntimeError):  # a failing run leaves the earlier result intact
+        with staged_directory(out) as tmp:
+            (tmp / "c.csv").write_text("3")
+            raise RuntimeError("solver diverged")
+    assert sorted(p.name for p in out.iterdir()) == sorted([OUTPUT_MARKER, "b.csv"])
+
+
+def test_out_in_an_unwritable_place_names_the_path():
+    with pytest.raises(OutputError, match="/proc/hpbuffer_test: cannot write there"):
+        with staged_directory("/proc/hpbuffer_test"):
+            pass
+
+
+@pytest.mark.parametrize("args, needle", [
+    (["orifice", "--radius", "1e-3", "--length", "1e-3", "--flow-rate", "1e-9", "--vtk",
+      "fields.xyz"], "--vtk"),
+    (["orifice", "--radius", "1e-3", "--length", "1e-3", "--flow-rate", "1e-9", "--plot",
+      "{tmp}"], "--plot"),
+    (["orifice", "--radius", "1e-3", "--length", "1e-3", "--flow-rate", "1e-9", "--vtk",
+      "{tmp}/missing/fields.vtu"], "does not exist"),
+    (["geometry", "--passage", "annulus", "--out", "annulus.xyz"], "--out"),
+    (["sweep", "--count", "2", "--out", "{tmp}"], "is a folder"),
+    (["sweep", "--count", "2", "--jobs", "0", "--out", "{tmp}/s.csv"], "--jobs"),
+    (["sweep", "--count", "2", "--v0-range", "1", "inf", "--out", "{tmp}/s.csv"], "--v0-range"),
+    (["sweep", "--count", "2", "--seed", "-1", "--out", "{tmp}/s.csv"], "--seed"),
+])
+def test_output_paths_and_options_are_checked_before_any_work(args, needle, tmp_path, capsys):
+    args = [a.replace("{tmp}", str(tmp_path)) for a in args]
+    assert main(args) == 2
+    _one_error_line(capsys, needle)
+
+
+# --- landings ---------------------------------------------------------------------------------
+
+def test_t_end_before_the_maximum_stroke_is_refused():
+    buffer = lumped.load_buffer()
+    for method in ("LSODA", "RK4"):
+        with pytest.raises(ParameterError, match="t_end = 0.01 s ends before the maximum stroke"):
+            lumped.simulate(buffer, t_end=0.01, method=method)
+    with pytest.raises(ParameterError, match="t_end"):
+        lumped.simulate(buffer, t_end=4e-4, method="RK4")  # shorter than one RK4 step
+
+
+def test_static_metrics_are_the_exact_rest_state_or_flagged_nan(capsys):
+    """At rest every chamber carries the weight at the gas pressure, p = W / A_eff, and eq. 8
+    gives x = l_a0 (1 - (P0 / p)^(1/n)); a landing cut before it settles has NaN static values
+    with settled = False, and the command says so."""
+    buffer = lumped.load_buffer()
+    v, g = buffer.vehicle, buffer.gas
+    weight = (v.vehicle_mass_kg + v.inner_cylinder_mass_kg + v.spool_mass_kg) * v.gravity_m_s2
+    p_rest = weight / buffer.cylinders.effective_area_m2
+    x_rest = g.column_length_m * (1 - (g.initial_pressure_Pa / p_rest) ** (1 / g.polytropic_index))
+    full = lumped.simulate(buffer).metrics
+    assert full["settled"] is True
+    assert full["stroke_static_m"] == pytest.approx(x_rest, rel=1e-5)
+    assert full["force_static_N"] == pytest.approx(weight, rel=1e-4)
+    cut = lumped.simulate(buffer, t_end=0.3).metrics
+    assert cut["settled"] is False
+    assert all(math.isnan(cut[k]) for k in ("stroke_static_m", "force_static_N", "p_static_Pa"))
+    assert main(["simulate", "--t-end", "0.3", "--json"]) == 0
+    captured = capsys.readouterr()
+    assert json.loads(captured.out)["metrics"]["stroke_static_m"] is None
+    assert "not settled" in captured.err and "--t-end" in captured.err
+
+
+def test_weight_below_the_gas_preload_is_refused(tmp_path):
+    """P0 A_eff = 2 MPa x 0.01916 m^2 = 38.3 kN: a lighter vehicle would not compress at rest."""
+    buffer = lumped.load_buffer()
+    preload = buffer.gas.initial_pressure_Pa * buffer.cylinders.effective_area_m2
+    light = preload / buffer.vehicle.gravity_m_s2 - 100.0   # weight with m_n, m_h still below
+    with pytest.raises(ParameterError, match="mass.*initial_pressure_Pa"):
+        lumped.simulate(buffer, mass=light)
+    lumped.simulate(buffer, mass=light + 200.0)          # just above: a valid landing
+    path = _edited(tmp_path, "initial_pressure_Pa = { value = 2.0e6,",
+                   "initial_pressure_Pa = { value = 2.0e12,")
+    with pytest.raises(ParameterError, match=str(path)):
+        lumped.simulate(lumped.load_buffer(path))
+
+
+@pytest.mark.parametrize("rtol", [1e-20, 1e-11, 0.5, 10.0])
+def test_rtol_outside_its_useful_range_is_refused(rtol):
+    with pytest.raises(ParameterError, match="rtol must lie in"):
+        lumped.simulate(lumped.load_buffer(), rtol=rtol)
+
+
+def test_compare_paper_refuses_the_options_of_one_landing(capsys):
+    assert main(["simulate", "--compare-paper", "--v0", "-5", "--mass", "3e4"]) == 2
+    _one_error_line(capsys, "--compare-paper", "--v0", "--mass")
+
+
+# --- parameter and calibration files -------------------------------------------------------------
+
+@pytest.mark.parametrize("old, new, needle", [
+    ("inner_cylinder_bore_m = { value = 0.15,", "inner_cylinder_bore_m = { value = 0.25,",
+     "inner_cylinder_bore_m"),
+    ("chamber_large_diameter_m = { value = 0.12,", "chamber_large_diameter_m = { value = 0.5,",
+     "chamber_large_diameter_m"),
+    ("count = { value = 12,", "count = { value = 100000,", "[inner_holes]"),
+    ("polytropic_index = { value = 1.35,", "polytropic_index = { value = 0.1,",
+     "polytropic_index"),
+    ("polytropic_index = { value = 1.35,", "polytropic_index = { value = 1.0,",
+     "polytropic_index"),
+])
+def test_impossible_buffers_name_the_key_and_the_file(tmp_path, old, new, needle):
+    path = _edited(tmp_path, old, new)
+    with pytest.raises((GeometryError, ParameterError)) as error:
+        lumped.load_buffer(path)
+    assert needle in str(error.value) and str(path) in str(error.value)
+
+
+def test_unreadable_parameter_files_are_one_error(tmp_path, capsys):
+    binary = tmp_path / "binary.toml"
+    binary.write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe")
+    for path in (binary, tmp_path):
+        assert main(["simulate", "--params", str(path)]) == 2
+        _one_error_line(capsys, str(path), "cannot be read")
+
+
+def test_a_calibration_file_must_be_one(tmp_path):
+    with pytest.raises(ParameterError, match="unknown section"):
+        load_calibration(BUFFER_TOML)
+    other = tmp_path / "c.toml"
+    other.write_text("[resistance]\ninner_holes = -1\n")
+    with pytest.raises(ParameterError, match=r"unknown section \[resistance\]"):
+        load_calibration(other)
+    other.write_text("[provenance]\ncommand = 'x'\n")
+    with pytest.raises(ParameterError, match="no \\[passages.<name>\\], \\[inertial\\]"):
+        load_calibration(other)
+
+
+def test_fit_that_misses_the_paper_writes_nothing(tmp_path, monkeypatch, capsys):
+    from lumped import fit as fit_module
+    from validation.commands import fit as fit_command
+    params = tmp_path / "buffer.toml"
+    shutil.copy(BUFFER_TOML, params)
+    before = params.read_text()
+    derived, good = fit_module.derive_and_fit(lumped.load_buffer(params))
+    bad = fit_module.FitResult(good.buffer, good.values, dict(good.residuals), good.cost,
+                               good.evaluations, good.message,
+                               on_bound=("[inner_holes] diameter_m",))
+    assert good.acceptable and not bad.acceptable
+    monkeypatch.setattr(fit_command, "derive_and_fit", lambda buffer: (derived, bad))
+    assert main(["fit", "--params", str(params), "--write"]) == 1
+    err = capsys.readouterr().err
+    assert "ends on its bound" in err and "nothing written" in err
+    assert params.read_text() == before
+    assert not (tmp_path / "buffer_fit.json").exists()
+
+
+# --- flow2d and regression ---------------------------------------------------------------------
+
+def test_a_mesh_too_large_to_solve_is_refused_before_it_is_built():
+    from flow2d.cases import orifice_case
+    with pytest.raises(MeshError, match="cells, more than"):
+        orifice_case(radius_m=0.8e-3, length_m=100.0, flow_rate_m3_s=1e-5)
+
+
+def test_corrupt_regression_reference_is_named(tmp_path):
+    from validation import regression
+    (tmp_path / "lumped_landings.json").write_text("{not json")
+    with pytest.raises(ParameterError, match="lumped_landings.json: not a regression reference"):
+        regression.load("lumped_landings", tmp_path)
+    good = json.loads((ROOT / "data" / "regression" / "lumped_landings.json").read_text())
+    key = next(iter(good["quantities"]))
+    good["quantities"][key]["tolerance"] = float("inf")
+    (tmp_path / "lumped_landings.json").write_text(json.dumps(good))
+    with pytest.raises(ParameterError, match="finite positive 'tolerance'"):
+        regression.load("lumped_landings", tmp_path)
+
+
+def test_consistency_says_never_where_a_passage_never_turns_laminar():
+    from validation.consistency import laminar_validity
+    five = laminar_validity(lumped.simulate(lumped.load_buffer(), v0=5.0))
+    assert five["inner_holes"]["laminar_after_stroke_m"] is None
+    assert all(v is None or math.isfinite(v) for row in five.values() for v in row.values())
