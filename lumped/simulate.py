@@ -319,11 +319,12 @@ def _integrate_rk4(plant, y0, t_end):
     for i in range(steps):
         f = rhs(plant, mode)
         yi = y[:, i]
-        k1 = np.asarray(f(t[i], yi))
-        k2 = np.asarray(f(t[i] + h / 2, yi + h / 2 * k1))
-        k3 = np.asarray(f(t[i] + h / 2, yi + h / 2 * k2))
-        k4 = np.asarray(f(t[i] + h, yi + h * k3))
-        y_new = yi + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        with np.errstate(over="ignore", invalid="ignore"):  # a diverging step: the check below
+            k1 = np.asarray(f(t[i], yi))
+            k2 = np.asarray(f(t[i] + h / 2, yi + h / 2 * k1))
+            k3 = np.asarray(f(t[i] + h / 2, yi + h / 2 * k2))
+            k4 = np.asarray(f(t[i] + h, yi + h * k3))
+            y_new = yi + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
         if not np.all(np.isfinite(y_new)) or not y_new[0] < plant.column_m:
             raise IntegrationError(f"RK4 (1 ms step) diverged at t = {t[i + 1]:.4f} s: the state "
                                    "left the physical range (step beyond the stability limit)")

@@ -155,3 +155,15 @@ def write_calibration(path: str | Path, loop: LoopResult, buffer, version: str,
     write_text_atomic(path, render_calibration(loop, buffer, version, command, inertance,
                                                inertance_applied))
     return path
+
+
+def parameter_file_mismatch(calibration_path: str | Path, buffer) -> str | None:
+    """A warning when ``calibration_path`` records another parameter file than ``buffer``'s
+    (by its [provenance] parameter_file_sha256); None when they match or none is recorded."""
+    import tomllib
+    recorded = tomllib.loads(Path(calibration_path).read_text(encoding="utf-8")).get(
+        "provenance", {}).get("parameter_file_sha256")
+    if not recorded or recorded == file_sha256(buffer.path):
+        return None
+    return (f"WARNING: {calibration_path} was calibrated on another parameter file than "
+            f"{buffer.path} (its sha256 differs); its factors R_eff/R_HP are applied as they are")

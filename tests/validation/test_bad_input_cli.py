@@ -238,3 +238,14 @@ def test_consistency_says_never_where_a_passage_never_turns_laminar():
     five = laminar_validity(lumped.simulate(lumped.load_buffer(), v0=5.0))
     assert five["inner_holes"]["laminar_after_stroke_m"] is None
     assert all(v is None or math.isfinite(v) for row in five.values() for v in row.values())
+
+
+def test_a_calibration_made_for_other_parameters_is_said(tmp_path, capsys):
+    calibration = ROOT / "data" / "calibration.toml"
+    assert main(["simulate", "--calibration", str(calibration), "--json"]) == 0
+    assert "WARNING" not in capsys.readouterr().err       # made for data/buffer.toml itself
+    other = _edited(tmp_path, "spool_mass_kg = { value = 10.0,", "spool_mass_kg = { value = 11.0,")
+    assert main(["simulate", "--params", str(other), "--calibration", str(calibration),
+                 "--json"]) == 0
+    err = capsys.readouterr().err
+    assert "calibrated on another parameter file" in err and str(other) in err

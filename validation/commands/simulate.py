@@ -52,6 +52,11 @@ def run(args: argparse.Namespace) -> int:
                                  f"both dampers); {', '.join(given)} {verb} not apply to it")
     buffer = load_buffer(args.params)
     calibration = load_calibration(args.calibration) if args.calibration else None
+    if calibration is not None:
+        from validation.calibration_file import parameter_file_mismatch
+        warning = parameter_file_mismatch(args.calibration, buffer)
+        if warning:
+            print(warning, file=sys.stderr)
     if args.compare_paper:
         return _compare_paper(buffer, calibration, args)
     result = simulate(buffer, v0=args.v0, mass=args.mass, damper=args.damper, t_end=args.t_end,
