@@ -1,6 +1,8 @@
 """Polytropic nitrogen (eq. 8): the one copy of the gas law and its stored energy."""
 from __future__ import annotations
 
+import math
+
 
 def polytropic_pressure(initial_pressure_Pa: float, initial_volume_m3: float, volume_m3: float,
                         polytropic_index: float) -> float:
@@ -20,8 +22,11 @@ def polytropic_pressure(initial_pressure_Pa: float, initial_volume_m3: float, vo
 
 def polytropic_energy(initial_pressure_Pa: float, initial_volume_m3: float, volume_m3: float,
                       polytropic_index: float) -> float:
-    """Work done on the gas from V0 to V, -integral P dV = P0 V0 [(V0/V)^(n-1) - 1] / (n - 1), in J."""
+    """Work done on the gas from V0 to V, -integral P dV = P0 V0 [(V0/V)^(n-1) - 1] / (n - 1), in J
+    (P0 V0 ln(V0/V), its limit, for the isothermal n = 1)."""
     n = polytropic_index
+    if n == 1.0:
+        return initial_pressure_Pa * initial_volume_m3 * math.log(initial_volume_m3 / volume_m3)
     return (initial_pressure_Pa * initial_volume_m3 / (n - 1.0)
             * ((initial_volume_m3 / volume_m3) ** (n - 1.0) - 1.0))
 

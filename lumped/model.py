@@ -130,6 +130,14 @@ class Plant:
         return self.inertance_inner_kg_m4 * self.area_m2 * self.area_m2
 
 
+def min_landing_mass_kg(buffer: BufferParameters) -> float:
+    """Vehicle mass m_r in kg whose weight, with the inner cylinder and the spool, equals the gas
+    preload P0 A_eff: a lighter vehicle would not compress the buffer at rest."""
+    v = buffer.vehicle
+    return (buffer.gas.initial_pressure_Pa * buffer.cylinders.effective_area_m2
+            / v.gravity_m_s2 - v.inner_cylinder_mass_kg - v.spool_mass_kg)
+
+
 def build_plant(buffer: BufferParameters, mass_kg: float | None = None, damper: str = "variable",
                 fixed_diameter_m: float | None = None,
                 calibration: Calibration | None = None) -> Plant:
@@ -155,7 +163,7 @@ def build_plant(buffer: BufferParameters, mass_kg: float | None = None, damper: 
     v = buffer.vehicle
     weight = (mass + v.inner_cylinder_mass_kg + v.spool_mass_kg) * v.gravity_m_s2
     preload = buffer.gas.initial_pressure_Pa * buffer.cylinders.effective_area_m2
-    if not weight > preload:
+    if not mass > min_landing_mass_kg(buffer):
         raise ParameterError(
             f"mass: the weight (m_r = {mass:g} kg with the inner cylinder and spool) of "
             f"{weight:.4g} N does not exceed the gas preload P0 A_eff = {preload:.4g} N "

@@ -290,10 +290,10 @@ def _check_geometry(b: BufferParameters, path: str) -> None:
         raise GeometryError(f"{path}: [spool_holes] count x diameter_m open {spool_holes:.4g} "
                             "m^2, not less than the spool's area ([spool] upper_end_diameter_m)")
     n = b.gas.polytropic_index
-    if not 1.0 < n <= POLYTROPIC_MAX:
-        raise ParameterError(f"{path}: [gas] polytropic_index = {n} lies outside (1, "
-                             f"{POLYTROPIC_MAX:.4g}] (above isothermal, up to monatomic "
-                             "adiabatic; nitrogen 1.0-1.4)")
+    if not 1.0 <= n <= POLYTROPIC_MAX:
+        raise ParameterError(f"{path}: [gas] polytropic_index = {n} lies outside [1, "
+                             f"{POLYTROPIC_MAX:.4g}] (isothermal to monatomic adiabatic; "
+                             "nitrogen 1.0-1.4)")
     if b.spool.upper_end_diameter_m >= b.cylinders.inner_cylinder_bore_m:
         raise GeometryError(f"{path}: [spool] upper_end_diameter_m is not smaller than "
                             "[cylinders] inner_cylinder_bore_m: the spool is wider than its bore")

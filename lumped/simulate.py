@@ -32,6 +32,10 @@ PEAK_COLUMNS = ("force_N", "overload_g", "spool_travel_m", "spool_velocity_m_s")
 """History columns whose largest value (of |spool_velocity_m_s|) is located between the
 adaptive solver's steps and added to the history as a row of its own."""
 PEAK_TIME_TOL_S = 1e-8
+PEAK_MIN_SPACING_S = 1e-5
+"""A located peak closer than this to a history row (or to another peak) is not added: the row
+already reads the flat peak to ~1e-8, and rows this close would spoil differences such as
+np.gradient of the flow rate (the re-run's state differs from the steps' by ~1e-6)."""
 STATE_COLUMNS = ("stroke_m", "velocity_m_s", "spool_travel_m", "spool_velocity_m_s",
                  "dissipated_J")
 
@@ -297,7 +301,10 @@ def with_peaks(plant: Plant, history: pd.DataFrame, segments: list) -> pd.DataFr
         i = int(np.argmax(values))
         segment = next(s for s in segments if s.first <= i <= s.last)
         peak = refine_peak(plant, segment, t, states, i, column)
-        if peak is not None and _peak_value(plant, column, peak[1], segment.mode) > values[i]:
+        if peak is None or not _peak_value(plant, column, peak[1], segment.mode) > values[i]:
+            continue
+        taken = np.concatenate([t, [r[0] for r in rows]])
+        if np.min(np.abs(taken - peak[0])) >= PEAK_MIN_SPACING_S:
             rows.append((peak[0], peak[1], segment.mode))
     if not rows:
         return history

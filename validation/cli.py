@@ -34,10 +34,54 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class _PipeTolerantStdout:
+    """Standard output that survives its reader closing the pipe (``| head``): the run goes on
+    and writes its files; what it still prints goes to the null device."""
+
+    def __init__(self, stream):
+        self._stream = stream
+
+    def _drop(self) -> None:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        try:
+            os.dup2(devnull, self._stream.fileno())
+        except (AttributeError, OSError, ValueError):  # not a real file (a test's capture)
+            self._stream = open(os.devnull, "w", encoding="utf-8")
+        finally:
+            os.close(devnull)
+
+    def write(self, text: str) -> int:
+        try:
+            return self._stream.write(text)
+        except BrokenPipeError:
+            self._drop()
+            return len(text)
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except BrokenPipeError:
+            self._drop()
+
+    def __getattr__(self, name):
+        return getattr(self._stream, name)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run ``hpbuffer``; returns the process exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    saved, sys.stdout = sys.stdout, _PipeTolerantStdout(sys.stdout)
+    try:
+        return _run(args)
+    finally:
+        try:
+            sys.stdout.flush()
+        finally:
+            sys.stdout = saved
+
+
+def _run(args) -> int:
     try:
         return int(args.func(args) or 0)
     except REPORTED_ERRORS as error:

@@ -19,23 +19,39 @@ class OutputError(Exception):
     """An output path that hpbuffer must not write: it names the path and why."""
 
 
-def check_output_folder(target: str | Path) -> Path:
-    """The resolved ``target`` if hpbuffer may replace it: absent, empty, or an earlier output
-    of hpbuffer (it holds OUTPUT_MARKER).
+EARLIER_LAYOUTS = (("index.html", "summary.json"), ("history.csv", "metrics.json"))
+"""Files that mark an output folder of hpbuffer written before OUTPUT_MARKER existed (a report,
+a landing): such a folder is replaced like a marked one."""
+
+
+def _is_hpbuffer_output(folder: Path) -> bool:
+    if (folder / OUTPUT_MARKER).is_file():
+        return True
+    return any(all((folder / name).is_file() for name in layout) for layout in EARLIER_LAYOUTS)
+
+
+def check_output_folder(target: str | Path, inputs=()) -> Path:
+    """The resolved ``target`` if hpbuffer may replace it: absent, empty, or an output of
+    hpbuffer (it holds OUTPUT_MARKER, or an earlier version's report or landing files), and
+    holding none of the run's ``inputs``.
 
     Raises
     ------
     OutputError
-        ``target`` is a file, or a folder with files that hpbuffer did not write (a folder such
-        as ``.`` or a home directory is never deleted).
+        ``target`` is a file, a folder with files that hpbuffer did not write (a folder such
+        as ``.`` or a home directory is never deleted), or a folder that holds an input.
     """
     target = Path(target).resolve()
     if target.exists() and not target.is_dir():
         raise OutputError(f"{target}: exists and is not a folder; choose a folder for --out")
-    if target.is_dir() and any(target.iterdir()) and not (target / OUTPUT_MARKER).is_file():
+    if target.is_dir() and any(target.iterdir()) and not _is_hpbuffer_output(target):
         raise OutputError(f"{target}: the folder holds files that hpbuffer did not write (no "
                           f"{OUTPUT_MARKER}); --out replaces its folder whole, so choose a new "
-                          "or empty folder")
+                          "or empty folder (or delete it yourself)")
+    for path in inputs:
+        if path is not None and target in Path(path).resolve().parents:
+            raise OutputError(f"{target}: holds the input {path}, and --out replaces the folder "
+                              "whole; choose another folder")
     return target
 
 
@@ -67,13 +83,17 @@ def check_output_file(path: str | Path | None, option: str, suffixes: tuple[str,
 
 
 @contextmanager
-def staged_directory(target: str | Path):
+def staged_directory(target: str | Path, inputs=()):
     """Yield a temporary folder; on success it replaces ``target`` whole, on failure the
     previous ``target`` is left untouched and the temporary folder removed.
 
-    ``target`` must pass :func:`check_output_folder` (checked before anything is written);
-    the new folder carries OUTPUT_MARKER."""
-    target = check_output_folder(target)
+    ``target`` must pass :func:`check_output_folder` with the run's ``inputs`` (checked before
+    anything is written); the new folder carries OUTPUT_MARKER."""
+    target = Path(target).resolve()
+    old = target.with_name(f".{target.name}.old")
+    if old.is_dir() and not target.exists():  # an earlier swap stopped between its renames:
+        os.replace(old, target)                # that result is the only copy, restore it
+    target = check_output_folder(target, inputs)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
@@ -87,7 +107,6 @@ def staged_directory(target: str | Path):
     except BaseException:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
-    old = target.with_name(f".{target.name}.old")
     if old.exists():
         shutil.rmtree(old)
     if target.exists():

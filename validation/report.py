@@ -143,7 +143,7 @@ def run_report(out_dir: str | Path = "report", quick: bool = False,
                stream=sys.stderr) -> tuple[Report, Path]:
     """Build and write the report into ``out_dir`` atomically; returns (report, out_dir)."""
     out = Path(out_dir)
-    with staged_directory(out) as tmp:
+    with staged_directory(out, (params, calibration)) as tmp:
         report = build_report(tmp / "figures", quick, params, calibration, stream)
         write_files(report, tmp)
     return report, out

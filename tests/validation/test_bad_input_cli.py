@@ -6,6 +6,7 @@ import math
 import shutil
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import lumped
@@ -163,7 +164,7 @@ def test_compare_paper_refuses_the_options_of_one_landing(capsys):
     ("count = { value = 12,", "count = { value = 100000,", "[inner_holes]"),
     ("polytropic_index = { value = 1.35,", "polytropic_index = { value = 0.1,",
      "polytropic_index"),
-    ("polytropic_index = { value = 1.35,", "polytropic_index = { value = 1.0,",
+    ("polytropic_index = { value = 1.35,", "polytropic_index = { value = 1.8,",
      "polytropic_index"),
 ])
 def test_impossible_buffers_name_the_key_and_the_file(tmp_path, old, new, needle):
@@ -249,3 +250,95 @@ def test_a_calibration_made_for_other_parameters_is_said(tmp_path, capsys):
                  "--json"]) == 0
     err = capsys.readouterr().err
     assert "calibrated on another parameter file" in err and str(other) in err
+
+
+def test_isothermal_gas_is_accepted_with_its_log_energy():
+    """n = 1: -integral P dV = P0 V0 ln(V0/V), the limit of the polytropic form as n -> 1."""
+    from lumped.gas import polytropic_energy
+    assert polytropic_energy(2e6, 1e-3, 0.4e-3, 1.0) == pytest.approx(2e6 * 1e-3 * math.log(2.5),
+                                                                     rel=1e-12)
+    assert polytropic_energy(2e6, 1e-3, 0.4e-3, 1.0 + 1e-7) == pytest.approx(
+        polytropic_energy(2e6, 1e-3, 0.4e-3, 1.0), rel=1e-6)
+    buffer = lumped.load_buffer().with_values({("gas", "polytropic_index"): 1.0})
+    assert lumped.simulate(buffer).metrics["energy_residual"] < 1e-4
+
+
+def test_located_peaks_never_sit_next_to_a_row(monkeypatch):
+    """Each located peak keeps PEAK_MIN_SPACING_S from every other row (no near-duplicate
+    instants for np.gradient or the CFD windows): the rows that a run without located peaks
+    lacks are each that far from all the others."""
+    import sys
+    from lumped.simulate import PEAK_MIN_SPACING_S
+    buffer = lumped.load_buffer()
+    for damper in ("variable", "fixed"):
+        with_peaks = lumped.simulate(buffer, damper=damper).history["time_s"].to_numpy()
+        with monkeypatch.context() as m:
+            m.setattr(sys.modules["lumped.simulate"], "PEAK_COLUMNS", ())
+            steps = lumped.simulate(buffer, damper=damper).history["time_s"].to_numpy()
+        added = np.setdiff1d(with_peaks, steps)
+        assert 1 <= len(added) == len(with_peaks) - len(steps), damper
+        for t in added:
+            others = with_peaks[with_peaks != t]
+            assert np.min(np.abs(others - t)) >= PEAK_MIN_SPACING_S, (damper, t)
+
+
+def test_an_earlier_versions_output_is_replaced_but_an_input_inside_is_kept(tmp_path, capsys):
+    old_report = tmp_path / "report"
+    old_report.mkdir()
+    for name in ("index.html", "summary.json"):
+        (old_report / name).write_text("{}")
+    with staged_directory(old_report) as tmp:
+        (tmp / "new.csv").write_text("1")
+    assert (old_report / "new.csv").is_file() and not (old_report / "index.html").exists()
+    calibration = old_report / "mine.toml"
+    shutil.copy(ROOT / "data" / "calibration.toml", calibration)
+    assert main(["simulate", "--out", str(old_report), "--calibration", str(calibration)]) == 2
+    _one_error_line(capsys, "holds the input")
+    assert calibration.is_file()
+
+
+def test_an_interrupted_swap_restores_the_earlier_result(tmp_path):
+    out = tmp_path / "run"
+    stranded = tmp_path / ".run.old"        # the swap stopped after its first rename
+    stranded.mkdir()
+    (stranded / OUTPUT_MARKER).write_text("")
+    (stranded / "result.csv").write_text("earlier")
+    with pytest.raises(RuntimeError):        # the next run restores it first, even if it fails
+        with staged_directory(out):
+            raise RuntimeError("this run fails")
+    assert (out / "result.csv").read_text() == "earlier" and not stranded.exists()
+    with staged_directory(out) as tmp:
+        (tmp / "result.csv").write_text("new")
+    assert (out / "result.csv").read_text() == "new"
+
+
+def test_a_sweep_keeps_its_landings_when_some_fail(tmp_path, capsys):
+    import pandas as pd
+    out = tmp_path / "s.csv"
+    assert main(["sweep", "--count", "12", "--jobs", "1", "--no-progress", "--t-end", "0.12",
+                 "--out", str(out)]) == 1
+    table = pd.read_csv(out, keep_default_na=False)
+    failed = table["error"] != ""
+    assert len(table) == 12 and 0 < failed.sum() < 12
+    assert table.loc[failed, "error"].str.contains("t_end = 0.12 s").all()
+    assert "landings failed" in capsys.readouterr().err
+    assert main(["sweep", "--count", "2", "--mass-range", "3000", "20000",
+                 "--out", str(out)]) == 2
+    _one_error_line(capsys, "--mass-range", "gas preload")
+
+
+def test_a_closed_pipe_does_not_lose_the_output_folder(tmp_path):
+    """`hpbuffer simulate --out DIR | head -1`: the reader leaves after one line; the run still
+    writes DIR and ends without a traceback."""
+    import subprocess
+    import sys
+    out = tmp_path / "landing"
+    process = subprocess.Popen([sys.executable, "-m", "validation.cli", "simulate", "--out",
+                                str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               cwd=ROOT)
+    process.stdout.readline()
+    process.stdout.close()                   # the reader is gone
+    err = process.stderr.read().decode()
+    assert process.wait(timeout=120) == 0, err
+    assert "Traceback" not in err
+    assert (out / "metrics.json").is_file() and (out / "history.csv").is_file()

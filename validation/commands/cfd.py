@@ -95,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
     from validation.outputs import check_output_folder
 
     _check_options(args)
-    check_output_folder(args.out)  # before minutes of CFD, not after
+    check_output_folder(args.out, (args.params, args.calibration))  # before minutes of CFD
     buffer = load_buffer(args.params)
     calibration = load_calibration(args.calibration) if args.calibration else None
     landing = simulate(buffer, v0=args.v0, calibration=calibration)

@@ -91,7 +91,7 @@ def _print_metrics(result) -> None:
 def _write_outputs(out: Path, buffer, result, calibration, args) -> None:
     from validation.figures import paper_figures
     from validation.reproduction import run_landings
-    with staged_directory(out) as tmp:
+    with staged_directory(out, (args.params, args.calibration)) as tmp:
         result.history.to_csv(tmp / "history.csv", index=False)
         (tmp / "metrics.json").write_text(dumps({"metrics": result.metrics}) + "\n")
         landings = run_landings(buffer, method=args.method, rtol=args.rtol,

@@ -14,7 +14,8 @@ import pandas as pd
 from scipy.stats import qmc
 from tqdm import tqdm
 
-from lumped import DEFAULT_BUFFER_PATH, ParameterError, load_buffer, simulate
+from lumped import DEFAULT_BUFFER_PATH, LumpedError, ParameterError, load_buffer, simulate
+from lumped.model import min_landing_mass_kg
 
 _WORKER_BUFFER = None
 
@@ -59,9 +60,15 @@ def _init(params_path: str) -> None:
 
 
 def _landing(task) -> dict:
+    """One CSV row; a landing that fails (e.g. no maximum stroke by --t-end) keeps its row
+    with the error in ``error`` and empty metrics, so the other landings are kept."""
     v0, mass, damper, t_end = task
-    metrics = simulate(_WORKER_BUFFER, v0=v0, mass=mass, damper=damper, t_end=t_end).metrics
-    row = {"v0_m_s": v0, "mass_kg": mass}
+    row = {"v0_m_s": v0, "mass_kg": mass, "error": ""}
+    try:
+        metrics = simulate(_WORKER_BUFFER, v0=v0, mass=mass, damper=damper, t_end=t_end).metrics
+    except LumpedError as error:
+        row["error"] = str(error)
+        return row
     for key, value in metrics.items():
         if isinstance(value, dict):
             row.update({f"reynolds_max_{k}": v for k, v in value.items()})
@@ -99,10 +106,15 @@ def check_out_file(out: Path) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    load_buffer(args.params)  # one clear error before any worker starts
+    buffer = load_buffer(args.params)  # one clear error before any worker starts
     if args.jobs < 1:
         raise ParameterError(f"--jobs must be at least 1, got {args.jobs}")
     check_out_file(args.out)
+    lightest = min_landing_mass_kg(buffer)
+    if args.mass_range[0] <= lightest:
+        raise ParameterError(f"--mass-range starts at {args.mass_range[0]:g} kg, not above "
+                             f"{lightest:.0f} kg, the vehicle mass whose weight equals the gas "
+                             f"preload P0 A_eff ({args.params}): the buffer would not compress")
     points = design(args.count, args.v0_range, args.mass_range, args.seed)
     start = time.perf_counter()
     table = run_sweep(args.params, points, args.damper, args.t_end, args.jobs,
@@ -111,9 +123,17 @@ def run(args: argparse.Namespace) -> int:
     tmp = args.out.with_name(f".{args.out.name}.tmp")
     table.to_csv(tmp, index=False)
     os.replace(tmp, args.out)
-    bottomed = int(table["bottomed_out"].sum())
-    unsettled = int((~table["settled"] & ~table["bottomed_out"]).sum())
+    failed = table["error"] != ""
+    done = table[~failed]
+    bottomed = int(done["bottomed_out"].astype(bool).sum())
+    unsettled = int((~done["settled"].astype(bool) & ~done["bottomed_out"].astype(bool)).sum())
     print(f"{len(table)} landings in {wall:.1f} s ({args.jobs} jobs); {bottomed} bottomed out "
           f"and {unsettled} not settled by --t-end (static columns empty for both); "
           f"wrote {args.out}")
+    if failed.any():
+        first = table[failed].iloc[0]
+        print(f"WARNING: {int(failed.sum())} landings failed (column 'error'; empty metrics), "
+              f"first at v0 = {first['v0_m_s']:.4g} m/s, mass = {first['mass_kg']:.6g} kg: "
+              f"{first['error']}", file=sys.stderr)
+        return 1
     return 0
