@@ -84,8 +84,9 @@ def fixed_damper_family(buffer: BufferParameters, v0_m_s: float = 3.0,
     the family from an almost closed gap to Table 2's d = 0.12 m spans every fixed damper the
     paper's other parameters allow. At touchdown the spool sits on its seat and the network
     is explicit: ``P2 - P1 = (R_in + 1/(G_spool + G_annulus)) A v0``, so no fixed damper can
-    push more than ``A (P0 + (R_in + R_spool) A v0)`` (the annulus closed), and Table 2's
-    force would need a Pn -> P1 resistance ``(F/A - P0)/(A v0) - R_in``.
+    push more than ``A (P0 + (R_in + R_spool) A v0)`` at touchdown (the annulus closed), and
+    Table 2's force would need there a Pn -> P1 resistance ``(F/A - P0)/(A v0) - R_in``. Later
+    peaks (the gas pressure risen) are not bounded by this: the simulated family shows them.
 
     Parameters
     ----------
