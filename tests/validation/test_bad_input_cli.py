@@ -342,3 +342,11 @@ def test_a_closed_pipe_does_not_lose_the_output_folder(tmp_path):
     assert process.wait(timeout=120) == 0, err
     assert "Traceback" not in err
     assert (out / "metrics.json").is_file() and (out / "history.csv").is_file()
+
+
+def test_a_stalled_orifice_solve_names_its_reynolds_number(capsys):
+    """Q = 1 m^3/s through a 1 mm hole: Re = rho (Q / pi a^2) 2a / mu = 1.83e7, far beyond the
+    laminar solve."""
+    assert main(["orifice", "--radius", "1e-3", "--length", "1e-3", "--flow-rate", "1"]) == 2
+    line = _one_error_line(capsys, "Re = rho V 2a / mu")
+    assert "1.83e+07" in line

@@ -7,7 +7,8 @@ import math
 import time
 
 from flow2d.cases import CHAMBER_SIZE_IN_HOLE_RADII, orifice_case, run as run_case
-from flow2d.errors import CaseError
+from flow2d.errors import CaseError, SolverError
+from flow2d.passages import MAX_CFD_REYNOLDS
 from lumped.passages import hagen_poiseuille_resistance
 from validation.commands import add_oil_options
 from validation.outputs import FIELD_SUFFIXES, FIGURE_SUFFIXES, check_output_file
@@ -86,7 +87,15 @@ def run(args: argparse.Namespace) -> int:
     _check_inputs(args)
     start = time.perf_counter()
     case = _case(args)
-    solution, result = run_case(case)
+    try:
+        solution, result = run_case(case)
+    except SolverError as error:
+        p = case.parameters
+        reynolds = (p["density_kg_m3"] * 2.0 * p["flow_rate_m3_s"]
+                    / (math.pi * p["radius_m"] * p["viscosity_Pa_s"]))
+        raise SolverError(f"{error}; the hole runs at Re = rho V 2a / mu = {reynolds:.3g}, and "
+                          f"the steady laminar solve reaches about Re = {MAX_CFD_REYNOLDS:g} "
+                          "(a lower --flow-rate or a more viscous oil)") from None
     wall_s = time.perf_counter() - start
     p = case.parameters
     out = {"resistance_Pa_s_per_m3": result.resistance_Pa_s_per_m3, "dp_Pa": result.dp_Pa,
