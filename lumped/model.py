@@ -160,15 +160,13 @@ def build_plant(buffer: BufferParameters, mass_kg: float | None = None, damper: 
     mass = buffer.vehicle.vehicle_mass_kg if mass_kg is None else float(mass_kg)
     if not math.isfinite(mass) or mass <= 0.0:
         raise ParameterError(f"mass must be positive, got {mass_kg!r}")
-    v = buffer.vehicle
-    weight = (mass + v.inner_cylinder_mass_kg + v.spool_mass_kg) * v.gravity_m_s2
-    preload = buffer.gas.initial_pressure_Pa * buffer.cylinders.effective_area_m2
-    if not mass > min_landing_mass_kg(buffer):
+    lightest = min_landing_mass_kg(buffer)
+    if not mass > lightest:
         raise ParameterError(
-            f"mass: the weight (m_r = {mass:g} kg with the inner cylinder and spool) of "
-            f"{weight:.4g} N does not exceed the gas preload P0 A_eff = {preload:.4g} N "
-            f"({buffer.path}: [gas] initial_pressure_Pa x [cylinders] effective_area_m2): the "
-            "buffer would not compress at rest, and the model has no top stop")
+            f"mass: m_r = {mass:g} kg is not above {lightest:.0f} kg, whose weight with the "
+            f"inner cylinder and spool equals the gas preload P0 A_eff ({buffer.path}: [gas] "
+            "initial_pressure_Pa x [cylinders] effective_area_m2): the buffer would not "
+            "compress at rest, and the model has no top stop")
     calibration = calibration or Calibration()
     require_whole_inertance_group(name for name, _ in calibration.inertance_factors)
     oil, ann = buffer.oil, buffer.annulus

@@ -249,6 +249,16 @@ def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
             sum(mode_parts, []), found, segments)
 
 
+def resistant_force_N(plant: Plant, p_lower_Pa):
+    """The buffer's force on the vehicle, F = P2 A_eff (reading R11), in N."""
+    return p_lower_Pa * plant.area_m2
+
+
+def overload(plant: Plant, acceleration_m_s2):
+    """What an accelerometer on the vehicle reads, 1 - x''/g, in g (reading R11)."""
+    return 1.0 - acceleration_m_s2 / plant.gravity_m_s2
+
+
 def _peak_value(plant: Plant, column: str, state: np.ndarray, mode: str) -> float:
     """The value of a PEAK_COLUMNS column at one state (|v_h| for the spool's speed)."""
     if column == "spool_travel_m":
@@ -258,8 +268,8 @@ def _peak_value(plant: Plant, column: str, state: np.ndarray, mode: str) -> floa
     acc = accelerations(plant, float(state[0]), float(state[1]), float(state[2]),
                         float(state[3]), mode)
     if column == "force_N":
-        return float(acc[2][0]) * plant.area_m2
-    return 1.0 - float(acc[0]) / plant.gravity_m_s2
+        return float(resistant_force_N(plant, acc[2][0]))
+    return float(overload(plant, acc[0]))
 
 
 def refine_peak(plant: Plant, segment: Segment, t: np.ndarray, states: np.ndarray, i: int,
@@ -374,9 +384,9 @@ def build_history(plant: Plant, t: np.ndarray, y: np.ndarray, modes: list) -> pd
         "q_displaced_m3_s": q_in, "q_inner_holes_m3_s": q3, "q_flow_hole_m3_s": q_in - q3,
         "q_spool_holes_m3_s": q1, "q_annulus_m3_s": q4, "q_one_way_valve_m3_s": qv,
         "annulus_bore_diameter_m": 2 * r_o, "annulus_length_m": length,
-        "spool_wall_force_N": wall, "force_N": p2 * plant.area_m2,
+        "spool_wall_force_N": wall, "force_N": resistant_force_N(plant, p2),
         "dissipated_J": y[4], "dissipation_W": diss,
-        "overload_g": 1.0 - a / plant.gravity_m_s2,
+        "overload_g": overload(plant, a),
     }
     hist.update(passage_reynolds(plant, q3, q_in - q3, q1, q4, qv, r_o))
     return pd.DataFrame(hist)

@@ -87,10 +87,6 @@ def _run(args) -> int:
     except REPORTED_ERRORS as error:
         print(f"hpbuffer {args.command}: error: {error}", file=sys.stderr)
         return 2
-    except BrokenPipeError:  # the reader (e.g. `| head`) closed the pipe: stop quietly
-        devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
-        return 1
     except OSError as error:  # a path that cannot be read or written: name it, no traceback
         where = error.filename if error.filename is not None else "output"
         print(f"hpbuffer {args.command}: error: {where}: {error.strerror or error}",

@@ -135,6 +135,12 @@ def fixed_damper_family(buffer: BufferParameters, v0_m_s: float = 3.0,
     return out
 
 
+def family_members(family: dict) -> list[dict]:
+    """The members of :func:`fixed_damper_family` (its per-diameter dicts), by diameter."""
+    return sorted((v for v in family.values() if isinstance(v, dict)),
+                  key=lambda member: member["diameter_m"])
+
+
 def laminar_validity(result) -> dict:
     """Per passage: largest Re, Re at the maximum stroke, and the share of the compression
     stroke (by stroke length) where Re exceeds the laminar limit; ``laminar_after_stroke_m``

@@ -223,9 +223,9 @@ def fixed_damper_family_figure(family: dict, table2_diameters_m: tuple[float, fl
     path : str or Path
         PNG to write (folders made).
     """
+    from validation.consistency import family_members
     paper = load_reported()
-    members = sorted((v for v in family.values() if isinstance(v, dict)),
-                     key=lambda m: m["gap_m"])
+    members = family_members(family)
     gap_mm = [1e3 * m["gap_m"] for m in members]
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10.5, 4.0), dpi=110)
     ax1.semilogx(gap_mm, [m["force_max_N"] / 1e3 for m in members], "o-",

@@ -88,9 +88,9 @@ def fixed_family_frame(family: dict) -> pd.DataFrame:
     """One row per fixed damper of :func:`validation.consistency.fixed_damper_family`."""
     columns = ["diameter_m", "gap_m", "touchdown_force_N", "force_max_N", "t_force_max_s",
                "stroke_max_m", "efficiency"]
-    rows = [{c: member[c] for c in columns} for member in family.values()
-            if isinstance(member, dict)]
-    return pd.DataFrame(rows, columns=columns)
+    from validation.consistency import family_members
+    return pd.DataFrame([{c: member[c] for c in columns} for member in family_members(family)],
+                        columns=columns)
 
 
 def fixed_family_paragraph(family: dict) -> str:

@@ -72,13 +72,17 @@ def test_every_metric_converges_when_rtol_is_tightened_tenfold(reference, damper
 
 def test_force_peak_is_located_between_the_steps(reference, monkeypatch):
     """The maximum force and its time against the steps alone of a solution sampled every
-    20 us (rtol 1e-8; a flat peak of curvature F''/F ~ 500 1/s^2 reads low by ~3e-8 there): the
-    default steps alone read it low by up to 0.1 % (the fixed dampers)."""
+    20 us (rtol 1e-8; a flat peak of curvature F''/F ~ 500 1/s^2 reads low by ~3e-8 there, so
+    its force is exact to well below the 1e-5 asked, while its time is known only to within one
+    sample, 20 us). The default steps alone read the peak low by up to 0.1 % (the fixed
+    dampers) and move its time by 0.7 ms with rtol."""
+    fine_step_s = 2e-5
     monkeypatch.setattr(sys.modules["lumped.simulate"], "PEAK_COLUMNS", ())
-    fine = lumped.simulate(BUFFER, rtol=1e-8, max_step=2e-5, t_end=0.3).history
+    fine = lumped.simulate(BUFFER, rtol=1e-8, max_step=fine_step_s, t_end=0.3).history
     i = int(fine["force_N"].idxmax())
     assert reference.metrics["force_max_N"] == pytest.approx(fine["force_N"][i], rel=1e-5)
-    assert reference.metrics["t_force_max_s"] == pytest.approx(fine["time_s"][i], abs=2e-5)
+    assert reference.metrics["t_force_max_s"] == pytest.approx(fine["time_s"][i],
+                                                                abs=fine_step_s)
     assert reference.metrics["force_max_N"] == pytest.approx(
         reference.history["force_N"].max(), rel=1e-15)
 

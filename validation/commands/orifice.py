@@ -9,7 +9,7 @@ import time
 from flow2d.cases import CHAMBER_SIZE_IN_HOLE_RADII, orifice_case, run as run_case
 from flow2d.errors import CaseError, SolverError
 from flow2d.passages import MAX_CFD_REYNOLDS
-from lumped.passages import hagen_poiseuille_resistance
+from lumped.passages import hagen_poiseuille_resistance, hole_reynolds
 from validation.commands import add_oil_options
 from validation.outputs import FIELD_SUFFIXES, FIGURE_SUFFIXES, check_output_file
 from validation.references import sampson_poiseuille_resistance
@@ -91,8 +91,8 @@ def run(args: argparse.Namespace) -> int:
         solution, result = run_case(case)
     except SolverError as error:
         p = case.parameters
-        reynolds = (p["density_kg_m3"] * 2.0 * p["flow_rate_m3_s"]
-                    / (math.pi * p["radius_m"] * p["viscosity_Pa_s"]))
+        reynolds = hole_reynolds(p["flow_rate_m3_s"], 2.0 * p["radius_m"], p["density_kg_m3"],
+                                 p["viscosity_Pa_s"], 1)
         raise SolverError(f"{error}; the hole runs at Re = rho V 2a / mu = {reynolds:.3g}, and "
                           f"the steady laminar solve reaches about Re = {MAX_CFD_REYNOLDS:g} "
                           "(a lower --flow-rate or a more viscous oil)") from None

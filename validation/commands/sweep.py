@@ -16,6 +16,7 @@ from tqdm import tqdm
 
 from lumped import DEFAULT_BUFFER_PATH, LumpedError, ParameterError, load_buffer, simulate
 from lumped.model import min_landing_mass_kg
+from validation.outputs import check_output_file
 
 _WORKER_BUFFER = None
 
@@ -97,19 +98,11 @@ def run_sweep(params: Path, points: np.ndarray, damper: str, t_end: float, jobs:
     return pd.DataFrame(rows)
 
 
-def check_out_file(out: Path) -> None:
-    """The CSV's path must name a file in an existing folder (ParameterError otherwise)."""
-    if out.is_dir():
-        raise ParameterError(f"--out {out}: is a folder; give the CSV file's path")
-    if not out.parent.is_dir():
-        raise ParameterError(f"--out {out}: the folder {out.parent} does not exist")
-
-
 def run(args: argparse.Namespace) -> int:
     buffer = load_buffer(args.params)  # one clear error before any worker starts
     if args.jobs < 1:
         raise ParameterError(f"--jobs must be at least 1, got {args.jobs}")
-    check_out_file(args.out)
+    check_output_file(args.out, "--out", (".csv",))
     lightest = min_landing_mass_kg(buffer)
     if args.mass_range[0] <= lightest:
         raise ParameterError(f"--mass-range starts at {args.mass_range[0]:g} kg, not above "
