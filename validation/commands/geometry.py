@@ -38,13 +38,44 @@ def register(subparsers) -> None:
     source.add_argument("--from-stl", metavar="FILE",
                         help="closed surface of the fluid region whose meridional cut is one "
                              "loop (no solid islands)")
-    parser.add_argument("--out", metavar="FILE", help="with --passage: surface file to write")
-    parser.add_argument("--sections", type=int, default=None, metavar="N",
-                        help="with --passage: flat sections of the revolution (default 128)")
-    parser.add_argument("--params", default=str(DEFAULT_BUFFER_PATH), metavar="FILE",
-                        help="with --passage: buffer data file (default data/buffer.toml)")
-    _add_slice_options(parser)
-    parser.set_defaults(func=run)
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    export = parser.add_argument_group("with --passage")
+    export.add_argument("--out", metavar="FILE", help="surface file to write")
+    export.add_argument("--sections", type=int, default=None, metavar="N",
+                        help="flat sections of the revolution (default 128)")
+    export.add_argument("--params", default=str(DEFAULT_BUFFER_PATH), metavar="FILE",
+                        help="buffer data file (default data/buffer.toml)")
+    solve = parser.add_argument_group("with --from-stl")
+    _add_slice_options(solve)
+    parser.set_defaults(func=run, passage_only=_group_defaults(export),
+                        from_stl_only=_group_defaults(solve))
+
+
+def _group_defaults(group) -> dict:
+    """``{dest: (flag, default)}`` of the options in one argument group."""
+    return {action.dest: (action.option_strings[0], action.default)
+            for action in group._group_actions}
+
+
+def refuse_other_source_options(args: argparse.Namespace) -> None:
+    """One error naming every option given that belongs to the other source.
+
+    ``--passage`` only writes a surface and ``--from-stl`` only solves one, so an option of
+    the other mode would be silently ignored (``--passage annulus --flow-rate 1e-3`` solves
+    nothing); it is refused instead.
+    """
+    source, others = (("--passage", args.from_stl_only) if args.passage is not None
+                      else ("--from-stl", args.passage_only))
+    given = [flag for dest, (flag, default) in others.items()
+             if _as_tuple(getattr(args, dest)) != _as_tuple(default)]
+    if given:
+        verb = "does" if len(given) == 1 else "do"
+        raise CaseError(f"{', '.join(given)} {verb} not apply to {source}")
+
+
+def _as_tuple(value):
+    """A list (an ``nargs`` option as given) compared as the tuple of its default."""
+    return tuple(value) if isinstance(value, list) else value
 
 
 def _add_slice_options(parser) -> None:
@@ -67,12 +98,12 @@ def _add_slice_options(parser) -> None:
     parser.add_argument("--cells-across", type=int, default=DEFAULT_CELLS_ACROSS, metavar="N",
                         help=f"cells across the narrowest passage (default {DEFAULT_CELLS_ACROSS})")
     add_oil_options(parser)
-    parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--plot", metavar="PNG", help="write a PNG of pressure and speed")
     parser.add_argument("--vtk", metavar="FILE", help="write the fields as VTK (ParaView)")
 
 
 def run(args: argparse.Namespace) -> int:
+    refuse_other_source_options(args)
     if args.passage is not None:
         return _export_passage(args)
     return _solve_stl(args)
