@@ -5,7 +5,9 @@ import argparse
 import importlib
 import os
 import pkgutil
+import signal
 import sys
+from contextlib import contextmanager
 
 from lumped.errors import LumpedError
 from validation import commands
@@ -73,12 +75,40 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     saved, sys.stdout = sys.stdout, _PipeTolerantStdout(sys.stdout)
     try:
-        return _run(args)
+        with termination_as_exit():
+            return _run(args)
     finally:
         try:
             sys.stdout.flush()
         finally:
             sys.stdout = saved
+
+
+@contextmanager
+def termination_as_exit():
+    """Within the block, SIGTERM (``kill``, a job scheduler's or CI's timeout) raises
+    ``SystemExit(128 + SIGTERM)`` in this process, as Ctrl-C raises KeyboardInterrupt, so that
+    a staged output folder is removed and the earlier result stays (Python's default would
+    end the process without unwinding). A forked worker (``sweep --jobs``) still dies as by
+    default, and the previous handler is restored after the block."""
+    main_pid = os.getpid()
+
+    def handler(signum, frame):
+        if os.getpid() != main_pid:
+            signal.signal(signum, signal.SIG_DFL)
+            os.kill(os.getpid(), signum)
+            return
+        raise SystemExit(128 + signum)
+
+    try:
+        previous = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread: signals cannot be handled here
+        previous = None
+    try:
+        yield
+    finally:
+        if previous is not None:
+            signal.signal(signal.SIGTERM, previous)
 
 
 def _run(args) -> int:

@@ -4,6 +4,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import re
 import shutil
 import tempfile
 from contextlib import contextmanager
@@ -82,21 +83,56 @@ def check_output_file(path: str | Path | None, option: str, suffixes: tuple[str,
         raise OutputError(f"{option} {path}: the folder {path.resolve().parent} does not exist")
 
 
+def _staging_prefix(target: Path) -> str:
+    """Name start of the folders staged beside ``target``: ``.NAME.PID.`` (the writer's pid)."""
+    return f".{target.name}.{os.getpid()}."
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's live process
+        return True
+    return True
+
+
+def remove_abandoned_staging(target: str | Path) -> list[Path]:
+    """Remove the folders staged beside ``target`` by runs that are no longer alive (one killed
+    with SIGKILL, or a machine that went down, cannot clean up after itself). A folder of a live
+    run, or any other name, is kept. Returns the folders removed."""
+    target = Path(target).resolve()
+    pattern = re.compile(rf"^\.{re.escape(target.name)}\.(\d+)\.[A-Za-z0-9_]{{8}}$")
+    removed = []
+    if not target.parent.is_dir():
+        return removed
+    for path in target.parent.iterdir():
+        match = pattern.match(path.name)
+        if match and path.is_dir() and not _pid_alive(int(match.group(1))):
+            shutil.rmtree(path, ignore_errors=True)
+            removed.append(path)
+    return removed
+
+
 @contextmanager
 def staged_directory(target: str | Path, inputs=()):
     """Yield a temporary folder; on success it replaces ``target`` whole, on failure the
     previous ``target`` is left untouched and the temporary folder removed.
 
     ``target`` must pass :func:`check_output_folder` with the run's ``inputs`` (checked before
-    anything is written); the new folder carries OUTPUT_MARKER."""
+    anything is written); the new folder carries OUTPUT_MARKER. The temporary folder is
+    ``.NAME.PID.XXXXXXXX`` beside ``target``; one left by a killed run is removed by the next
+    run with the same target (:func:`remove_abandoned_staging`)."""
     target = Path(target).resolve()
     old = target.with_name(f".{target.name}.old")
     if old.is_dir() and not target.exists():  # an earlier swap stopped between its renames:
         os.replace(old, target)                # that result is the only copy, restore it
     target = check_output_folder(target, inputs)
+    remove_abandoned_staging(target)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.", dir=target.parent))
+        tmp = Path(tempfile.mkdtemp(prefix=_staging_prefix(target), dir=target.parent))
     except OSError as error:
         raise OutputError(f"{target}: cannot write there ({error.strerror or error})") from None
     try:

@@ -3,7 +3,11 @@ results (or a user's own files) left intact. Physics references where a number i
 the static stroke of eq. 8 at the weight's pressure, and the weight against the gas preload."""
 import json
 import math
+import os
 import shutil
+import signal
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -75,6 +79,52 @@ def test_out_in_an_unwritable_place_names_the_path():
     with pytest.raises(OutputError, match="/proc/hpbuffer_test: cannot write there"):
         with staged_directory("/proc/hpbuffer_test"):
             pass
+
+
+# --- killed runs ------------------------------------------------------------------------------
+
+def _dead_pid() -> int:
+    probe = subprocess.Popen([sys.executable, "-c", "pass"])
+    probe.wait()
+    return probe.pid
+
+
+def test_a_folder_staged_by_a_dead_run_is_removed_by_the_next_run(tmp_path):
+    """A run killed with SIGKILL leaves its staging folder; the next run with that --out removes
+    it. A live run's staging folder, and anything else beside the target, is kept."""
+    out = tmp_path / "run"
+    dead = tmp_path / f".run.{_dead_pid()}.abcd_123"
+    live = tmp_path / f".run.{os.getpid()}.zyxw_987"
+    other = tmp_path / ".run.notapid.abcdefgh"
+    for folder in (dead, live, other):
+        folder.mkdir()
+        (folder / "history.csv").write_text("1")
+    with staged_directory(out) as tmp:
+        (tmp / "a.csv").write_text("1")
+    assert not dead.exists()
+    assert live.is_dir() and other.is_dir()
+    assert (out / "a.csv").is_file()
+
+
+def test_sigterm_during_a_run_leaves_the_earlier_result_and_no_staging_folder(tmp_path):
+    """SIGTERM (a scheduler's timeout) unwinds like Ctrl-C: exit status 143, the earlier
+    result intact, no hidden folder left beside it."""
+    out = tmp_path / "run"
+    with staged_directory(out) as tmp:
+        (tmp / "old.csv").write_text("earlier result")
+    script = ("import os, signal, sys, time\n"
+              "from validation.cli import termination_as_exit\n"
+              "from validation.outputs import staged_directory\n"
+              "with termination_as_exit():\n"
+              f"    with staged_directory({str(out)!r}) as tmp:\n"
+              "        (tmp / 'new.csv').write_text('partial')\n"
+              "        os.kill(os.getpid(), signal.SIGTERM)\n"
+              "        time.sleep(30)\n")
+    done = subprocess.run([sys.executable, "-c", script], timeout=60)
+    assert done.returncode == 128 + signal.SIGTERM
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]
+    assert (out / "old.csv").read_text() == "earlier result"
+    assert not (out / "new.csv").exists()
 
 
 @pytest.mark.parametrize("args, needle", [

@@ -3,10 +3,10 @@ from __future__ import annotations
 
 import argparse
 import math
+import multiprocessing
 import os
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -90,8 +90,10 @@ def run_sweep(params: Path, points: np.ndarray, damper: str, t_end: float, jobs:
             rows.append(_landing(task))
             bar.update()
     else:
-        with ProcessPoolExecutor(jobs, initializer=_init, initargs=(str(params),)) as pool:
-            for row in pool.map(_landing, tasks, chunksize=max(1, len(tasks) // (8 * jobs))):
+        # multiprocessing.Pool's exit terminates its workers: a stopped sweep (Ctrl-C, SIGTERM)
+        # ends at once instead of waiting for the landings already handed out
+        with multiprocessing.Pool(jobs, initializer=_init, initargs=(str(params),)) as pool:
+            for row in pool.imap(_landing, tasks, chunksize=max(1, len(tasks) // (8 * jobs))):
                 rows.append(row)
                 bar.update()
     bar.close()
