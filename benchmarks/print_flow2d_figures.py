@@ -137,8 +137,30 @@ def scope_revolve() -> None:
           f"{vol / exact - 1:+.1e}")
 
 
+def krylov_reach() -> None:
+    """docs/flow2d.md, "Only while convection is weak": the momentum block's asymmetry on the
+    converged orifice field (hole L = 2a, 24 cells per radius) and the GMRES iterations of one
+    solve with it (a fixed random right-hand side), hole Re from 0.004 to 100."""
+    from flow2d import linear
+    from flow2d.discretisation import assemble
+    from flow2d.solver import _System
+
+    for flow_rate in (1e-10, 2.7e-7, 1.08e-6, 2.7e-6):
+        case = orifice_case(orifice.A, 2 * orifice.A, flow_rate, cells_per_radius=24)
+        solution, res = run(case)
+        zero = np.zeros(solution.layout.n_unknowns)
+        jac = _System(assemble(solution.layout, case.problem.fluid), zero,
+                      zero).jacobian(solution.state)
+        n_v = linear.saddle_point_split(jac)
+        krylov = linear.BlockKrylovSolver(jac.tocsc(), n_v)
+        krylov.solve(np.random.default_rng(0).standard_normal(jac.shape[0]))
+        print(f"-  Krylov reach: hole Re {res.reynolds:.3g} ({res.cells} cells): "
+              f"||A - A^T|| / ||A|| = {linear.momentum_asymmetry(jac, n_v):.2g}, GMRES "
+              f"{krylov.iterations[0]} iterations{' (no convergence)' if krylov.fell_back else ''}")
+
+
 if __name__ == "__main__":
     for step in (acceptance_1, acceptance_2, acceptance_3, acceptance_4, acceptance_5,
-                 acceptance_6, acceptance_7, scope_revolve):
+                 acceptance_6, acceptance_7, scope_revolve, krylov_reach):
         step()
         sys.stdout.flush()
