@@ -1,6 +1,9 @@
 """Reynolds number of every passage along a history (arrays in, arrays out)."""
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass
+
 import numpy as np
 
 from lumped.model import Plant
@@ -40,3 +43,108 @@ def passage_reynolds(plant: Plant, q3, q21, q1, q4, q_valve, bore_radius_m) -> d
         "re_one_way_valve": hole_reynolds(q_valve, plant.valve_hole_diameter_m, rho, mu,
                                           plant.valve_hole_count),
     }
+
+
+@dataclass(frozen=True)
+class TurbulentSpans:
+    """Where one passage's Reynolds number exceeds a limit along a sampled history.
+
+    Re and the stroke are taken linear in time between two samples, so each crossing of the
+    limit is located inside its interval, not at a sample (near the maximum compression the
+    samples are about 1 ms apart while the laminar part lasts a few ms).
+
+    Attributes
+    ----------
+    limit : float
+        The Reynolds number compared with.
+    time_above_s : float
+        Total time with Re > limit, s.
+    stroke_above_m : float
+        Stroke travelled (absolute) while Re > limit, m.
+    first_above_s, last_above_s : float
+        Start of the first span and end of the last span with Re > limit, s (nan: never above).
+    stroke_at_first_m, stroke_at_last_m : float
+        Stroke at those instants, m (nan: never above).
+    ends_above : bool
+        Re is still above the limit at the last sample (the passage never turns laminar again).
+    """
+    limit: float
+    time_above_s: float
+    stroke_above_m: float
+    first_above_s: float
+    last_above_s: float
+    stroke_at_first_m: float
+    stroke_at_last_m: float
+    ends_above: bool
+
+    @property
+    def ever_above(self) -> bool:
+        return not math.isnan(self.first_above_s)
+
+
+def _hermite(x0, x1, v0, v1, dt, s):
+    """Cubic Hermite interpolation of x between two samples with slopes v, at fraction s."""
+    h00, h10 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s
+    h01, h11 = -2 * s**3 + 3 * s**2, s**3 - s**2
+    return h00 * x0 + h10 * dt * v0 + h01 * x1 + h11 * dt * v1
+
+
+def turbulent_spans(time_s, reynolds, stroke_m, limit: float = LAMINAR_LIMIT_HOLE,
+                    velocity_m_s=None) -> TurbulentSpans:
+    """Where ``reynolds`` exceeds ``limit`` along a history (samples in time order; repeated
+    instants, as at an event, are allowed).
+
+    Re is taken linear in time between two samples; the stroke cubic (Hermite) when
+    ``velocity_m_s`` is given, else linear.
+
+    Parameters
+    ----------
+    time_s, reynolds, stroke_m : array_like
+        Sample instants (s), the passage's Re and the stroke (m) at them.
+    limit : float
+        Laminar limit (default 2000, a round tube's transition).
+    velocity_m_s : array_like, optional
+        The stroke's rate at the samples, m/s.
+
+    Returns
+    -------
+    TurbulentSpans
+    """
+    t, re, x = (np.asarray(a, dtype=float) for a in (time_s, reynolds, stroke_m))
+    f = re - limit
+    f0, f1 = f[:-1], f[1:]
+    rising = (f0 <= 0.0) & (f1 > 0.0)
+    falling = (f0 > 0.0) & (f1 <= 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cross = np.where(rising | falling, f0 / (f0 - f1), 0.0)
+    start = np.where(rising, cross, 0.0)                       # the part above: [start, end]
+    end = np.where(falling, cross, np.where((f0 > 0.0) | rising, 1.0, 0.0))
+    dt = np.diff(t)
+    if velocity_m_s is None:
+        def stroke(s, k=slice(None)):
+            return x[:-1][k] + s * (x[1:][k] - x[:-1][k])
+    else:
+        u = np.asarray(velocity_m_s, dtype=float)
+
+        def stroke(s, k=slice(None)):
+            return _hermite(x[:-1][k], x[1:][k], u[:-1][k], u[1:][k], dt[k], s)
+    time_above = float(np.sum((end - start) * dt))
+    stroke_above = float(np.sum(np.abs(stroke(end) - stroke(start))))
+
+    nan2 = (math.nan, math.nan)
+    if f[0] > 0.0:
+        first = (float(t[0]), float(x[0]))
+    elif rising.any():
+        k = int(np.flatnonzero(rising)[0])
+        first = (float(t[k] + cross[k] * dt[k]), float(stroke(cross[k], k)))
+    else:
+        first = nan2
+    if f[-1] > 0.0:
+        last = (float(t[-1]), float(x[-1]))
+    elif falling.any():
+        k = int(np.flatnonzero(falling)[-1])
+        last = (float(t[k] + cross[k] * dt[k]), float(stroke(cross[k], k)))
+    else:
+        last = nan2
+    return TurbulentSpans(float(limit), time_above, stroke_above, first[0], last[0], first[1],
+                          last[1], bool(f[-1] > 0.0))

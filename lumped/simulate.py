@@ -102,8 +102,10 @@ def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = Non
     Returns
     -------
     LandingResult
-        Its history holds the solver's steps and, for the adaptive methods, one more row at the
-        located peak of each of PEAK_COLUMNS (:func:`with_peaks`); RK4's is its 1 ms steps.
+        Its history holds the solver's steps and, for the adaptive methods, a row at each
+        recorded event (the maximum stroke, the valve's opening: :func:`with_event_samples`)
+        and one more row at the located peak of each of PEAK_COLUMNS (:func:`with_peaks`);
+        RK4's is its 1 ms steps.
     """
     _check_inputs(v0, t_end, method, rtol)
     plant = build_plant(buffer, mass_kg=mass, damper=damper, fixed_diameter_m=fixed_diameter_m,
@@ -213,6 +215,39 @@ def _initial_mode(plant: Plant, y0: np.ndarray) -> str:
         else SpoolMode.FREE
 
 
+def with_event_samples(t: np.ndarray, y: np.ndarray, events: list) -> tuple[np.ndarray,
+                                                                           np.ndarray]:
+    """One segment's samples with a sample at each recorded event inside it (the maximum
+    stroke, the valve's opening), so that the history holds those instants themselves: the
+    instant of the paper's 54 MPa check is the maximum stroke, where the flows vanish, and the
+    solver's steps straddle it (about 1 ms apart there).
+
+    An event closer than PEAK_MIN_SPACING_S to a sample replaces that sample (rows this close
+    would spoil differences along the history); one that close to the segment's first or last
+    sample, which bound the segment, is left out.
+
+    Parameters
+    ----------
+    t : ndarray, shape (n,)
+    y : ndarray, shape (5, n)
+        The segment's sample instants (s) and states.
+    events : list of (float, ndarray)
+        Event instants (s) and states.
+    """
+    t, y = np.array(t, dtype=float), np.array(y, dtype=float)
+    for te, ye in sorted(events, key=lambda e: e[0]):
+        if len(t) < 2 or not t[0] + PEAK_MIN_SPACING_S <= te <= t[-1] - PEAK_MIN_SPACING_S:
+            continue
+        j = int(np.argmin(np.abs(t - te)))
+        if abs(t[j] - te) < PEAK_MIN_SPACING_S:
+            if 0 < j < len(t) - 1:
+                t[j], y[:, j] = te, ye
+            continue
+        k = int(np.searchsorted(t, te))
+        t, y = np.insert(t, k, te), np.insert(y, k, ye, axis=1)
+    return t, y
+
+
 def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
     evaluate = cached_network(plant)
     t_parts, y_parts, mode_parts, found, segments = [], [], [], {}, []
@@ -228,12 +263,16 @@ def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
         if sol.status < 0:
             raise IntegrationError(f"integration ({method}) failed at t = {sol.t[-1]:.6g} s "
                                    f"(spool {mode}): {sol.message}")
+        sol_t, sol_y = with_event_samples(sol.t, sol.y, [
+            (float(te), np.asarray(ye, dtype=float)) for name, times, states
+            in zip(names, sol.t_events, sol.y_events) if name in recorded
+            for te, ye in zip(times, states)])
         first = sum(len(part) for part in t_parts)
-        segments.append(Segment(first, first + len(sol.t) - 1, mode, functools.partial(
+        segments.append(Segment(first, first + len(sol_t) - 1, mode, functools.partial(
             _dense_between, fun, method, rtol, rtol * ATOL_SCALE, max_step)))
-        t_parts.append(sol.t)
-        y_parts.append(sol.y)
-        mode_parts.append([mode] * len(sol.t))
+        t_parts.append(sol_t)
+        y_parts.append(sol_y)
+        mode_parts.append([mode] * len(sol_t))
         for name, times, states in zip(names, sol.t_events, sol.y_events):
             if len(times) and name not in found:
                 found[name] = (float(times[0]), np.asarray(states[0], dtype=float))

@@ -188,9 +188,9 @@ class PassageReynolds:
     turbulent_time_s : float
         Total time with Re > limit, s.
     first_s, last_s : float
-        First and last instants with Re > limit (nan when never), s.
+        Start of the first and end of the last span with Re > limit (nan when never), s.
     stroke_range_m : tuple of float
-        Stroke range over which Re > limit, m (nan, nan when never).
+        Stroke at those two instants, m (nan, nan when never).
     limit : float
     """
     passage: str
@@ -207,24 +207,18 @@ class PassageReynolds:
 
 
 def reynolds_validity(history, limit: float | None = None) -> tuple[PassageReynolds, ...]:
-    """Per passage, the part of the landing where Hagen-Poiseuille is not valid (Re > limit)."""
-    import numpy as np
-    from lumped.reynolds import LAMINAR_LIMIT_HOLE
+    """Per passage, the part of the landing where Hagen-Poiseuille is not valid (Re > limit),
+    its crossings located between the samples (:func:`lumped.reynolds.turbulent_spans`)."""
+    from lumped.reynolds import LAMINAR_LIMIT_HOLE, turbulent_spans
     limit = LAMINAR_LIMIT_HOLE if limit is None else float(limit)
-    t = history["time_s"].to_numpy()
-    dt = np.diff(t, append=t[-1])
     out = []
     for name in PASSAGE_NAMES:
         re = history[f"re_{name}"].to_numpy()
-        over = re > limit
-        stroke = history["stroke_m"].to_numpy()[over]
-        times = t[over]
+        spans = turbulent_spans(history["time_s"], re, history["stroke_m"], limit,
+                                history["velocity_m_s"])
         out.append(PassageReynolds(
-            name, float(re.max()), float(dt[over].sum()),
-            float(times[0]) if over.any() else math.nan,
-            float(times[-1]) if over.any() else math.nan,
-            (float(stroke.min()), float(stroke.max())) if over.any() else (math.nan, math.nan),
-            limit))
+            name, float(re.max()), spans.time_above_s, spans.first_above_s, spans.last_above_s,
+            (spans.stroke_at_first_m, spans.stroke_at_last_m), limit))
     return tuple(out)
 
 

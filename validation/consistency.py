@@ -11,7 +11,7 @@ from lumped.gas import column_stroke
 from lumped.model import build_plant
 from lumped.passages import annulus_conductance_kernel, annulus_resistance
 from lumped.reported import load_reported
-from lumped.reynolds import LAMINAR_LIMIT_HOLE
+from lumped.reynolds import LAMINAR_LIMIT_HOLE, turbulent_spans
 
 RK4_STABILITY_LIMIT = 2.785  # |h lambda| on the negative real axis for classical RK4
 FIXED_FAMILY_GAPS_M = (0.1e-3, 0.25e-3, 0.5e-3, 1e-3, 1.5e-3, 2.5e-3, 4e-3, 5.5e-3)
@@ -142,9 +142,11 @@ def family_members(family: dict) -> list[dict]:
 
 
 def laminar_validity(result) -> dict:
-    """Per passage: largest Re, Re at the maximum stroke, and the share of the compression
-    stroke (by stroke length) where Re exceeds the laminar limit; ``laminar_after_stroke_m``
-    is None where the passage never turns laminar in the compression."""
+    """Per passage: largest Re, Re at the maximum stroke, the share of the compression stroke
+    (by stroke length) where Re exceeds the laminar limit, and the stroke after which it stays
+    laminar (0 if never above the limit; None where the passage never turns laminar in the
+    compression). Crossings are located between the samples
+    (:func:`lumped.reynolds.turbulent_spans`)."""
     h = result.history
     t_max = result.metrics["t_stroke_max_s"]
     compression = h[h["time_s"] <= t_max]
@@ -152,15 +154,17 @@ def laminar_validity(result) -> dict:
     i_peak = int(np.argmin(np.abs(h["time_s"].to_numpy() - t_max)))
     out = {}
     for col in REYNOLDS_COLUMNS:
-        re = compression[col].to_numpy()
-        turbulent = re > LAMINAR_LIMIT_HOLE
-        share = float(np.sum(np.diff(x)[turbulent[1:]])) / float(x[-1] - x[0])
-        laminar_from = float(x[np.argmax(~turbulent)]) if (~turbulent).any() else None
+        spans = turbulent_spans(compression["time_s"], compression[col], x, LAMINAR_LIMIT_HOLE,
+                                compression["velocity_m_s"])
+        if spans.ends_above:
+            laminar_after = None
+        else:
+            laminar_after = spans.stroke_at_last_m if spans.ever_above else 0.0
         out[col[3:]] = {
             "re_max": float(h[col].max()),
             "re_at_max_stroke": float(h[col].iloc[i_peak]),
-            "turbulent_share_of_compression": share,
-            "laminar_after_stroke_m": laminar_from if turbulent[0] else 0.0,
+            "turbulent_share_of_compression": spans.stroke_above_m / float(x[-1] - x[0]),
+            "laminar_after_stroke_m": laminar_after,
         }
     return out
 

@@ -5,10 +5,9 @@ from __future__ import annotations
 from collections import Counter
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
-from lumped.reynolds import LAMINAR_LIMIT_HOLE
+from lumped.reynolds import LAMINAR_LIMIT_HOLE, turbulent_spans
 
 from validation.checks import make_check
 from validation.report_context import as_landings
@@ -81,27 +80,10 @@ def compression_part(history: pd.DataFrame, t_stroke_max_s: float) -> pd.DataFra
 
 
 def reynolds_frame(history: pd.DataFrame) -> pd.DataFrame:
-    """stroke, time and every ``re_*`` column of a history."""
-    cols = ["time_s", "stroke_m"] + [c for c in history.columns if c.startswith("re_")]
+    """time, stroke, the stroke's velocity and every ``re_*`` column of a history."""
+    cols = ["time_s", "stroke_m", "velocity_m_s"] + [c for c in history.columns
+                                                     if c.startswith("re_")]
     return history[cols].reset_index(drop=True)
-
-
-def laminar_fraction(frame: pd.DataFrame, column: str, limit: float) -> float:
-    """Fraction of the time span of ``frame`` during which ``column`` stays below ``limit``.
-
-    Each sample holds until the next one (the samples are dense near events, so a count of
-    samples would weigh those instants too much).
-    """
-    time_s = frame["time_s"].to_numpy(dtype=float)
-    below = frame[column].to_numpy(dtype=float)[:-1] < limit
-    span = time_s[-1] - time_s[0]
-    return float(np.sum(np.diff(time_s)[below]) / span) if span > 0 else 1.0
-
-
-def last_turbulent_row(frame: pd.DataFrame, column: str, limit: float):
-    """The last sample of the compression at which ``column`` reaches ``limit`` (None if never)."""
-    above = np.flatnonzero(frame[column].to_numpy(dtype=float) >= limit)
-    return None if above.size == 0 else frame.iloc[int(above[-1])]
 
 
 def reynolds_validity_rows(name: str, frame: pd.DataFrame, limit: float,
@@ -109,18 +91,22 @@ def reynolds_validity_rows(name: str, frame: pd.DataFrame, limit: float,
     """Per passage: largest Re, where the laminar law stops holding, and Re at maximum stroke.
 
     ``frame`` is the compression part of a landing (it ends at the maximum stroke, the instant
-    of the paper's 54 MPa Fluent check).
+    of the paper's 54 MPa Fluent check). The crossings of ``limit`` are located between the
+    samples (:func:`lumped.reynolds.turbulent_spans`).
     """
     rows, end = [], frame.iloc[-1]
+    span_s = float(frame["time_s"].iloc[-1] - frame["time_s"].iloc[0])
     for column in [c for c in frame.columns if c.startswith("re_")]:
-        last = last_turbulent_row(frame, column, limit)
+        spans = turbulent_spans(frame["time_s"], frame[column], frame["stroke_m"], limit,
+                                frame["velocity_m_s"])
+        above = spans.ever_above
         rows.append({
             "landing": name, "passage": column[3:],
             "re_max": float(frame[column].max()),
             "t_re_max_s": float(frame["time_s"].iloc[int(frame[column].to_numpy().argmax())]),
-            "laminar_fraction_of_time": laminar_fraction(frame, column, limit),
-            "laminar_after_t_s": float(last["time_s"]) if last is not None else 0.0,
-            "laminar_after_stroke_m": float(last["stroke_m"]) if last is not None else 0.0,
+            "laminar_fraction_of_time": 1.0 - spans.time_above_s / span_s if span_s > 0 else 1.0,
+            "laminar_after_t_s": spans.last_above_s if above else 0.0,
+            "laminar_after_stroke_m": spans.stroke_at_last_m if above else 0.0,
             "re_at_stroke_max": float(end[column]), "t_stroke_max_s": float(end["time_s"]),
             "bottomed_out": bool(bottomed_out),
         })
@@ -138,9 +124,9 @@ def reynolds_checks(row: dict, limit: float) -> list:
     the others.
     """
     tag = f"{row['landing']}_{row['passage']}"
-    where = (f"laminar only after t = {row['laminar_after_t_s']:.4f} s (stroke "
+    where = (f"laminar only after t = {row['laminar_after_t_s']:.5f} s (stroke "
              f"{row['laminar_after_stroke_m']:.4f} m) up to the maximum stroke at "
-             f"t = {row['t_stroke_max_s']:.4f} s; laminar over "
+             f"t = {row['t_stroke_max_s']:.5f} s; laminar over "
              f"{100 * row['laminar_fraction_of_time']:.0f}% of the compression time")
     return [
         make_check(f"reynolds_{tag}", f"max Re, {row['passage']}, compression, {row['landing']}",
@@ -194,16 +180,24 @@ def reynolds_section(ctx) -> Section:
 
 
 def validity_sentence(rows: pd.DataFrame) -> str:
-    """One sentence: from when on the whole network is laminar, and Re at maximum stroke."""
+    """One sentence: from when on the whole network is laminar (how long before the maximum
+    stroke), and Re at the maximum stroke."""
     name = rows["landing"].iloc[0]
     worst = rows.loc[rows["laminar_after_t_s"].idxmax()]
     peak = rows.loc[rows["re_max"].idxmax()]
-    return (f"Landing {name}: Re peaks at {peak['re_max']:.3g} ({peak['passage']}, "
-            f"t = {peak['t_re_max_s']:.4f} s); every passage is laminar only after "
-            f"t = {worst['laminar_after_t_s']:.4f} s (last: {worst['passage']}), "
-            f"stroke {worst['laminar_after_stroke_m']:.4f} m, until the maximum stroke at "
-            f"t = {worst['t_stroke_max_s']:.4f} s, where the largest Re is "
-            f"{rows['re_at_stroke_max'].max():.3g}.")
+    at_end = rows.loc[rows["re_at_stroke_max"].idxmax()]
+    head = (f"Landing {name}: Re peaks at {peak['re_max']:.3g} ({peak['passage']}, "
+            f"t = {peak['t_re_max_s']:.4f} s); ")
+    t_max = worst["t_stroke_max_s"]
+    if at_end["re_at_stroke_max"] > LAMINAR_LIMIT_HOLE:
+        return head + (f"the compression ends at t = {t_max:.5f} s with {at_end['passage']} "
+                       f"still at Re = {at_end['re_at_stroke_max']:.3g}: the network is never "
+                       "laminar as a whole.")
+    return head + (f"every passage is laminar only after t = {worst['laminar_after_t_s']:.5f} s "
+                   f"(last: {worst['passage']}, stroke {worst['laminar_after_stroke_m']:.4f} m), "
+                   f"i.e. during the last {1e3 * (t_max - worst['laminar_after_t_s']):.2f} ms "
+                   f"before the maximum stroke at t = {t_max:.5f} s, where the largest Re is "
+                   f"{at_end['re_at_stroke_max']:.2g} ({at_end['passage']}).")
 
 
 def landing_metrics_frame(landings: dict) -> pd.DataFrame:

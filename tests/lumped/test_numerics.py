@@ -6,6 +6,7 @@ import pytest
 
 import lumped
 from lumped.model import SpoolMode
+from lumped.simulate import PEAK_MIN_SPACING_S
 
 BUFFER = lumped.load_buffer()
 SCALAR_METRICS = ("stroke_max_m", "t_stroke_max_s", "stroke_static_m", "force_max_N",
@@ -94,9 +95,39 @@ def test_max_stroke_event_is_the_turning_point(reference):
     assert "valve_opens" in reference.events and reference.events["valve_opens"][0] >= t - 1e-3
 
 
+@pytest.mark.parametrize("damper", ["variable", "fixed"])
+def test_the_history_holds_the_maximum_stroke_itself(reference, damper):
+    """The instant of the paper's 54 MPa check is a row of the history: v = 0 there, so every
+    passage driven by the body's flow A_eff v carries none (the solver's steps straddle it about
+    1 ms apart), and the stroke is the metric's. The row keeps PEAK_MIN_SPACING_S from its
+    neighbours (it replaces a step closer than that)."""
+    run = reference if damper == "variable" else lumped.simulate(BUFFER, damper=damper)
+    h = run.history
+    t, state = run.events["max_stroke"]
+    row = h[h["time_s"] == t]
+    assert len(row) == 1
+    assert row["stroke_m"].iloc[0] == run.metrics["stroke_max_m"] == state[0]
+    assert abs(row["velocity_m_s"].iloc[0]) < 1e-9
+    assert row["q_displaced_m3_s"].iloc[0] == pytest.approx(0.0, abs=1e-9 * h["q_displaced_m3_s"].abs().max())
+    others = h["time_s"].to_numpy()[h["time_s"].to_numpy() != t]
+    assert np.min(np.abs(others - t)) >= PEAK_MIN_SPACING_S
+
+
 @pytest.mark.parametrize("method", ["Radau", "BDF", "RK4"])
 def test_other_methods_agree_with_lsoda(reference, method):
     other = lumped.simulate(BUFFER, method=method)
     tolerance = 5e-3 if method == "RK4" else 1e-3
     for key in ("stroke_max_m", "force_max_N", "p_lower_max_Pa", "stroke_static_m"):
         assert other.metrics[key] == pytest.approx(reference.metrics[key], rel=tolerance), key
+
+
+def test_event_samples_are_inserted_replace_a_close_step_or_leave_the_bounds():
+    from lumped.simulate import with_event_samples
+    t = np.array([0.0, 1.0, 2.0, 3.0])
+    y = np.zeros((5, 4))
+    mark = np.full(5, 7.0)
+    t2, y2 = with_event_samples(t, y, [(1.5, mark), (2.0 + 0.5 * PEAK_MIN_SPACING_S, mark),
+                                       (3.0 - 0.5 * PEAK_MIN_SPACING_S, mark)])
+    assert t2.tolist() == [0.0, 1.0, 1.5, 2.0 + 0.5 * PEAK_MIN_SPACING_S, 3.0]
+    assert y2[0].tolist() == [0.0, 0.0, 7.0, 7.0, 0.0]
+    assert t.tolist() == [0.0, 1.0, 2.0, 3.0] and not y.any()  # the inputs are left alone
