@@ -6,6 +6,7 @@ import math
 import os
 import re
 import shutil
+import socket
 import tempfile
 from contextlib import contextmanager
 from pathlib import Path
@@ -83,9 +84,19 @@ def check_output_file(path: str | Path | None, option: str, suffixes: tuple[str,
         raise OutputError(f"{option} {path}: the folder {path.resolve().parent} does not exist")
 
 
+STAGING_MARKER = ".hpbuffer-staging"
+"""File in each folder that hpbuffer stages an output in: ``HOST PID`` of the run writing it.
+Only a folder that carries it, written on this host by a process that is gone, is ever removed
+as abandoned."""
+
+
 def _staging_prefix(target: Path) -> str:
     """Name start of the folders staged beside ``target``: ``.NAME.PID.`` (the writer's pid)."""
     return f".{target.name}.{os.getpid()}."
+
+
+def _staging_owner() -> str:
+    return f"{socket.gethostname()} {os.getpid()}"
 
 
 def _pid_alive(pid: int) -> bool:
@@ -93,23 +104,34 @@ def _pid_alive(pid: int) -> bool:
         os.kill(pid, 0)
     except ProcessLookupError:
         return False
-    except PermissionError:  # another user's live process
-        return True
+    except (PermissionError, OverflowError, ValueError):  # another user's, or no pid at all:
+        return True                                       # never treated as abandoned
     return True
 
 
 def remove_abandoned_staging(target: str | Path) -> list[Path]:
     """Remove the folders staged beside ``target`` by runs that are no longer alive (one killed
-    with SIGKILL, or a machine that went down, cannot clean up after itself). A folder of a live
-    run, or any other name, is kept. Returns the folders removed."""
+    with SIGKILL, or a machine that went down, cannot clean up after itself).
+
+    A folder is removed only if its name is ``.NAME.PID.XXXXXXXX`` (as staged_directory makes
+    it), it holds STAGING_MARKER naming this host and that PID, and no process has that PID. A
+    live run's folder, another host's (a shared file system), and anything else are kept.
+    Returns the folders removed."""
     target = Path(target).resolve()
-    pattern = re.compile(rf"^\.{re.escape(target.name)}\.(\d+)\.[A-Za-z0-9_]{{8}}$")
+    pattern = re.compile(rf"^\.{re.escape(target.name)}\.(\d+)\.[a-z0-9_]{{8}}$")
+    host = socket.gethostname()
     removed = []
     if not target.parent.is_dir():
         return removed
     for path in target.parent.iterdir():
         match = pattern.match(path.name)
-        if match and path.is_dir() and not _pid_alive(int(match.group(1))):
+        if not (match and path.is_dir()):
+            continue
+        try:
+            owner = (path / STAGING_MARKER).read_text(encoding="utf-8").split()
+        except (OSError, UnicodeDecodeError):
+            continue
+        if owner == [host, match.group(1)] and not _pid_alive(int(match.group(1))):
             shutil.rmtree(path, ignore_errors=True)
             removed.append(path)
     return removed
@@ -122,8 +144,9 @@ def staged_directory(target: str | Path, inputs=()):
 
     ``target`` must pass :func:`check_output_folder` with the run's ``inputs`` (checked before
     anything is written); the new folder carries OUTPUT_MARKER. The temporary folder is
-    ``.NAME.PID.XXXXXXXX`` beside ``target``; one left by a killed run is removed by the next
-    run with the same target (:func:`remove_abandoned_staging`)."""
+    ``.NAME.PID.XXXXXXXX`` beside ``target``, carrying STAGING_MARKER while the run writes;
+    one left by a killed run is removed by the next run with the same target
+    (:func:`remove_abandoned_staging`)."""
     target = Path(target).resolve()
     old = target.with_name(f".{target.name}.old")
     if old.is_dir() and not target.exists():  # an earlier swap stopped between its renames:
@@ -136,7 +159,13 @@ def staged_directory(target: str | Path, inputs=()):
     except OSError as error:
         raise OutputError(f"{target}: cannot write there ({error.strerror or error})") from None
     try:
+        (tmp / STAGING_MARKER).write_text(_staging_owner() + "\n", encoding="utf-8")
+    except OSError as error:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise OutputError(f"{target}: cannot write there ({error.strerror or error})") from None
+    try:
         yield tmp
+        (tmp / STAGING_MARKER).unlink()
         (tmp / OUTPUT_MARKER).write_text("written by hpbuffer; replaced whole by the next run "
                                          "with this --out\n", encoding="utf-8")
         os.chmod(tmp, 0o755)

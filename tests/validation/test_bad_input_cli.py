@@ -6,8 +6,10 @@ import math
 import os
 import shutil
 import signal
+import socket
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +20,7 @@ from flow2d.errors import MeshError
 from lumped import GeometryError, ParameterError
 from lumped.calibration import load_calibration
 from validation.cli import main
-from validation.outputs import OUTPUT_MARKER, OutputError, staged_directory
+from validation.outputs import OUTPUT_MARKER, STAGING_MARKER, OutputError, staged_directory
 
 ROOT = Path(__file__).resolve().parents[2]
 BUFFER_TOML = ROOT / "data" / "buffer.toml"
@@ -90,20 +92,31 @@ def _dead_pid() -> int:
 
 
 def test_a_folder_staged_by_a_dead_run_is_removed_by_the_next_run(tmp_path):
-    """A run killed with SIGKILL leaves its staging folder; the next run with that --out removes
-    it. A live run's staging folder, and anything else beside the target, is kept."""
+    """A run killed with SIGKILL leaves its staging folder (named with its pid, holding the
+    staging marker with this host and that pid); the next run with that --out removes it.
+    Kept: a live run's folder, another host's, and a user's folders that only look alike."""
     out = tmp_path / "run"
-    dead = tmp_path / f".run.{_dead_pid()}.abcd_123"
-    live = tmp_path / f".run.{os.getpid()}.zyxw_987"
-    other = tmp_path / ".run.notapid.abcdefgh"
-    for folder in (dead, live, other):
-        folder.mkdir()
-        (folder / "history.csv").write_text("1")
+    host, dead_pid = socket.gethostname(), _dead_pid()
+    folders = {
+        "dead": (f".run.{dead_pid}.abcd_123", f"{host} {dead_pid}"),
+        "live": (f".run.{os.getpid()}.zyxw_987", f"{host} {os.getpid()}"),
+        "other host": (f".run.{dead_pid}.qwer_456", f"elsewhere.example {dead_pid}"),
+        "user, no marker": (f".run.{dead_pid}.archived", None),
+        "user, capitals": (f".run.{dead_pid}.ARCHIVED", f"{host} {dead_pid}"),
+        "no pid": (".run.99999999999999999999.abcdefgh", f"{host} 99999999999999999999"),
+    }
+    for name, owner in folders.values():
+        (tmp_path / name).mkdir()
+        (tmp_path / name / "history.csv").write_text("1")
+        if owner is not None:
+            (tmp_path / name / STAGING_MARKER).write_text(owner + "\n")
     with staged_directory(out) as tmp:
+        assert (tmp / STAGING_MARKER).read_text().split() == [host, str(os.getpid())]
         (tmp / "a.csv").write_text("1")
-    assert not dead.exists()
-    assert live.is_dir() and other.is_dir()
-    assert (out / "a.csv").is_file()
+    assert not (tmp_path / folders["dead"][0]).exists()
+    for key in folders.keys() - {"dead"}:
+        assert (tmp_path / folders[key][0] / "history.csv").is_file(), key
+    assert (out / "a.csv").is_file() and not (out / STAGING_MARKER).exists()
 
 
 def test_sigterm_during_a_run_leaves_the_earlier_result_and_no_staging_folder(tmp_path):
@@ -381,6 +394,61 @@ def test_a_sweep_keeps_its_landings_when_some_fail(tmp_path, capsys):
     assert main(["sweep", "--count", "2", "--mass-range", "3000", "20000",
                  "--out", str(out)]) == 2
     _one_error_line(capsys, "--mass-range", "gas preload")
+
+
+_DYING = {}
+
+
+def _dying_landing(task):
+    """A sweep task whose worker dies at one touchdown speed (forked workers see _DYING)."""
+    if task[0] == _DYING["v0"]:
+        os._exit(9)
+    return _DYING["landing"](task)
+
+
+def test_a_sweep_whose_worker_dies_stops_with_one_error(tmp_path, capsys, monkeypatch):
+    """A worker killed mid-sweep (the OOM killer, kill -9) ends the sweep with one error
+    naming it, and writes nothing; it does not wait for landings that never come."""
+    from validation.commands import sweep
+    points = sweep.design(6, (2.0, 4.0), (20000.0, 30000.0), 0)
+    monkeypatch.setitem(_DYING, "v0", float(points[2][0]))
+    monkeypatch.setitem(_DYING, "landing", sweep._landing)
+    monkeypatch.setattr(sweep, "_landing", _dying_landing)
+
+    def hung(signum, frame):  # a pool that waits for the lost landings would hang here
+        raise TimeoutError("the sweep waited 60 s for a dead worker's landings")
+
+    previous = signal.signal(signal.SIGALRM, hung)
+    signal.alarm(60)
+    try:
+        _run_dying_sweep(sweep, points, tmp_path, capsys, monkeypatch)
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def _run_dying_sweep(sweep, points, tmp_path, capsys, monkeypatch):
+    with pytest.raises(sweep.SweepError, match="a worker process died"):
+        sweep.run_sweep(BUFFER_TOML, points, "variable", 0.3, jobs=2, progress=False)
+    out = tmp_path / "s.csv"
+    monkeypatch.setattr(sweep, "design", lambda *a: points)
+    assert main(["sweep", "--count", "6", "--jobs", "2", "--no-progress", "--t-end", "0.3",
+                 "--out", str(out)]) == 2
+    _one_error_line(capsys, "a worker process died")
+    assert not out.exists()
+
+
+def test_sigterm_stops_a_parallel_sweep_at_once(tmp_path):
+    """SIGTERM to `hpbuffer sweep --jobs 2`: exit 143 within seconds, no workers left, no CSV
+    (the executor alone would first finish the landings it had handed out)."""
+    out = tmp_path / "s.csv"
+    process = subprocess.Popen([sys.executable, "-m", "validation.cli", "sweep", "--count",
+                                "4000", "--jobs", "2", "--no-progress", "--out", str(out)],
+                               cwd=ROOT, stderr=subprocess.DEVNULL)
+    time.sleep(3.0)
+    process.send_signal(signal.SIGTERM)
+    assert process.wait(timeout=10) == 128 + signal.SIGTERM
+    assert not out.exists()
 
 
 def test_a_closed_pipe_does_not_lose_the_output_folder(tmp_path):

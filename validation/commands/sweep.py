@@ -3,10 +3,11 @@ from __future__ import annotations
 
 import argparse
 import math
-import multiprocessing
 import os
 import sys
 import time
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from pathlib import Path
 
 import numpy as np
@@ -78,6 +79,17 @@ def _landing(task) -> dict:
     return row
 
 
+class SweepError(LumpedError, RuntimeError):
+    """A sweep that cannot finish: a worker process died."""
+
+
+def _terminate_workers(pool: ProcessPoolExecutor) -> None:
+    """Stop a pool's worker processes at once (the executor has no public call for it before
+    Python 3.14: its ``_processes``)."""
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
+        process.terminate()
+
+
 def run_sweep(params: Path, points: np.ndarray, damper: str, t_end: float, jobs: int,
               progress: bool = True) -> pd.DataFrame:
     """Simulate every (v0, mass) of ``points``; rows in the order of ``points``."""
@@ -90,12 +102,19 @@ def run_sweep(params: Path, points: np.ndarray, damper: str, t_end: float, jobs:
             rows.append(_landing(task))
             bar.update()
     else:
-        # multiprocessing.Pool's exit terminates its workers: a stopped sweep (Ctrl-C, SIGTERM)
-        # ends at once instead of waiting for the landings already handed out
-        with multiprocessing.Pool(jobs, initializer=_init, initargs=(str(params),)) as pool:
-            for row in pool.imap(_landing, tasks, chunksize=max(1, len(tasks) // (8 * jobs))):
+        pool = ProcessPoolExecutor(jobs, initializer=_init, initargs=(str(params),))
+        try:
+            for row in pool.map(_landing, tasks, chunksize=max(1, len(tasks) // (8 * jobs))):
                 rows.append(row)
                 bar.update()
+        except BrokenProcessPool:
+            raise SweepError(f"a worker process died after {len(rows)} of {len(tasks)} "
+                             "landings (killed, or out of memory); nothing was written") from None
+        except BaseException:  # Ctrl-C, SIGTERM: end now, not after the landings handed out
+            _terminate_workers(pool)
+            raise
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
     bar.close()
     return pd.DataFrame(rows)
 
