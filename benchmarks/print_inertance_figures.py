@@ -14,7 +14,7 @@ from pathlib import Path
 import lumped
 from lumped.calibration import load_calibration
 from lumped.model import (INERTANCE_PASSAGES, accelerations, bore_radius, bore_slope,
-                          inner_inertance, network, spool_group_branches, spool_group_inertance,
+                          build_plant, network, spool_group_branches, spool_group_inertance,
                           touchdown)
 from validation.inertance_fit import (applied_inertance_factors, fitted_factors,
                                      p_lower_at_stroke_max)
@@ -77,13 +77,12 @@ def main() -> None:
     raw = tomllib.loads(args.calibration.read_text(encoding="utf-8"))
     inner, both_factors = fitted_factors(raw), applied_inertance_factors(buffer, raw)
     print("factors:", ", ".join(f"{n} {c:.4f}" for n, c in both_factors))
-    area = buffer.cylinders.effective_area_m2
     for label, c in (("plug", 1.0), ("developed", 4.0 / 3.0)):
-        bounds = dataclasses.replace(calibration, inertance_factors=tuple(
-            (n, c) for n in INERTANCE_PASSAGES))
-        i = inner_inertance(buffer, bounds)
-        print(f"P2 -> Pn group, {label} flow (c = {c:.4g}): I = {i:.4g} Pa s2/m3, added mass "
-              f"I A_eff^2 = {i * area * area:.1f} kg")
+        bounds = build_plant(buffer, calibration=dataclasses.replace(
+            calibration, inertance_factors=tuple((n, c) for n in INERTANCE_PASSAGES)))
+        print(f"P2 -> Pn group, {label} flow (c = {c:.4g}): I = "
+              f"{bounds.inertance_inner_kg_m4:.4g} Pa s2/m3, added mass I A_eff^2 = "
+              f"{bounds.added_mass_kg:.1f} kg")
     for name, factors in (("quasi-steady", ()), ("P2 -> Pn group", inner),
                           ("both groups", both_factors)):
         row = landing_row(buffer, calibration, factors)

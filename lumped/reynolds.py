@@ -49,9 +49,10 @@ def passage_reynolds(plant: Plant, q3, q21, q1, q4, q_valve, bore_radius_m) -> d
 class TurbulentSpans:
     """Where one passage's Reynolds number exceeds a limit along a sampled history.
 
-    Re and the stroke are taken linear in time between two samples, so each crossing of the
-    limit is located inside its interval, not at a sample (near the maximum compression the
-    samples are about 1 ms apart while the laminar part lasts a few ms).
+    Re is taken linear in time between two samples (the stroke cubic, or linear without its
+    velocity: :func:`turbulent_spans`), so each crossing of the limit is located inside its
+    interval, not at a sample (near the maximum compression the samples are about 1 ms apart
+    while the laminar part lasts 1-2 ms).
 
     Attributes
     ----------
@@ -60,7 +61,8 @@ class TurbulentSpans:
     time_above_s : float
         Total time with Re > limit, s.
     stroke_above_m : float
-        Stroke travelled (absolute) while Re > limit, m.
+        Stroke covered while Re > limit, m: the sum over the sample intervals of |x(end) -
+        x(start)| of the part above the limit (the stroke travelled, where it is monotonic).
     first_above_s, last_above_s : float
         Start of the first span and end of the last span with Re > limit, s (nan: never above).
     stroke_at_first_m, stroke_at_last_m : float
@@ -111,6 +113,9 @@ def turbulent_spans(time_s, reynolds, stroke_m, limit: float = LAMINAR_LIMIT_HOL
     TurbulentSpans
     """
     t, re, x = (np.asarray(a, dtype=float) for a in (time_s, reynolds, stroke_m))
+    if len(t) == 0 or not (np.all(np.isfinite(re)) and np.all(np.isfinite(t))):
+        raise ValueError("turbulent_spans needs at least one sample and finite Re and times, "
+                         f"got {len(t)} samples, {int(np.sum(~np.isfinite(re)))} non-finite Re")
     f = re - limit
     f0, f1 = f[:-1], f[1:]
     rising = (f0 <= 0.0) & (f1 > 0.0)

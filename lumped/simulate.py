@@ -222,9 +222,12 @@ def with_event_samples(t: np.ndarray, y: np.ndarray, events: list) -> tuple[np.n
     instant of the paper's 54 MPa check is the maximum stroke, where the flows vanish, and the
     solver's steps straddle it (about 1 ms apart there).
 
-    An event closer than PEAK_MIN_SPACING_S to a sample replaces that sample (rows this close
-    would spoil differences along the history); one that close to the segment's first or last
-    sample, which bound the segment, is left out.
+    Events are taken in the order given (the maximum stroke first). An event closer than
+    PEAK_MIN_SPACING_S to a step replaces that step if it then keeps that spacing from the
+    step's neighbours (rows this close would spoil differences along the history); it is left
+    out, its nearest row standing for it within PEAK_MIN_SPACING_S, when it is that close to
+    the segment's first or last sample (they bound the segment), to an earlier event's row, or
+    when replacing would crowd a neighbour.
 
     Parameters
     ----------
@@ -235,17 +238,25 @@ def with_event_samples(t: np.ndarray, y: np.ndarray, events: list) -> tuple[np.n
         Event instants (s) and states.
     """
     t, y = np.array(t, dtype=float), np.array(y, dtype=float)
-    for te, ye in sorted(events, key=lambda e: e[0]):
+    is_event = np.zeros(len(t), dtype=bool)
+    for te, ye in events:
         if len(t) < 2 or not t[0] + PEAK_MIN_SPACING_S <= te <= t[-1] - PEAK_MIN_SPACING_S:
             continue
         j = int(np.argmin(np.abs(t - te)))
         if abs(t[j] - te) < PEAK_MIN_SPACING_S:
-            if 0 < j < len(t) - 1:
-                t[j], y[:, j] = te, ye
+            crowded = min(te - t[j - 1], t[j + 1] - te) < PEAK_MIN_SPACING_S \
+                if 0 < j < len(t) - 1 else True
+            if not (is_event[j] or crowded):
+                t[j], y[:, j], is_event[j] = te, ye, True
             continue
         k = int(np.searchsorted(t, te))
         t, y = np.insert(t, k, te), np.insert(y, k, ye, axis=1)
+        is_event = np.insert(is_event, k, True)
     return t, y
+
+
+EVENT_SAMPLES = ("max_stroke", "valve_opens")
+"""Recorded events that become history rows, in this order of precedence."""
 
 
 def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
@@ -263,10 +274,10 @@ def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
         if sol.status < 0:
             raise IntegrationError(f"integration ({method}) failed at t = {sol.t[-1]:.6g} s "
                                    f"(spool {mode}): {sol.message}")
+        by_name = dict(zip(names, zip(sol.t_events, sol.y_events)))
         sol_t, sol_y = with_event_samples(sol.t, sol.y, [
-            (float(te), np.asarray(ye, dtype=float)) for name, times, states
-            in zip(names, sol.t_events, sol.y_events) if name in recorded
-            for te, ye in zip(times, states)])
+            (float(te), np.asarray(ye, dtype=float)) for name in EVENT_SAMPLES
+            if name in by_name for te, ye in zip(*by_name[name])])
         first = sum(len(part) for part in t_parts)
         segments.append(Segment(first, first + len(sol_t) - 1, mode, functools.partial(
             _dense_between, fun, method, rtol, rtol * ATOL_SCALE, max_step)))

@@ -203,7 +203,7 @@ class PassageReynolds:
 
     @property
     def flagged(self) -> bool:
-        return self.turbulent_time_s > 0.0
+        return not math.isnan(self.first_s)
 
 
 def reynolds_validity(history, limit: float | None = None) -> tuple[PassageReynolds, ...]:

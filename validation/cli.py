@@ -90,7 +90,9 @@ def termination_as_exit():
     ``SystemExit(128 + SIGTERM)`` in this process, as Ctrl-C raises KeyboardInterrupt, so that
     a staged output folder is removed and the earlier result stays (Python's default would
     end the process without unwinding). A forked worker (``sweep --jobs``) still dies as by
-    default, and the previous handler is restored after the block."""
+    default, and the previous handler is restored after the block. Python runs the handler
+    between bytecodes: a signal that arrives during a long call into C (a sparse LU) takes
+    effect when that call returns."""
     main_pid = os.getpid()
 
     def handler(signum, frame):
@@ -101,14 +103,14 @@ def termination_as_exit():
         raise SystemExit(128 + signum)
 
     try:
-        previous = signal.signal(signal.SIGTERM, handler)
+        previous, installed = signal.signal(signal.SIGTERM, handler), True
     except ValueError:  # not the main thread: signals cannot be handled here
-        previous = None
+        previous, installed = None, False
     try:
         yield
     finally:
-        if previous is not None:
-            signal.signal(signal.SIGTERM, previous)
+        if installed:  # None: a handler set outside Python, restored as the default
+            signal.signal(signal.SIGTERM, signal.SIG_DFL if previous is None else previous)
 
 
 def _run(args) -> int:

@@ -19,6 +19,7 @@ from flow2d.errors import CaseError
 from flow2d.passages import PassageGeometry, passage_case, solve_passage
 from flow2d.post import plane_pressure_Pa
 from flow2d.solver import BDF2, solve_transient
+from lumped.reynolds import turbulent_spans
 
 from validation.passage_cfd import unique_times
 
@@ -69,14 +70,13 @@ def hole_flow_function(history, name: str, count: int):
 
 
 def transient_start_s(history, name: str, t_stroke_max_s: float, reynolds: float) -> float:
-    """Last instant before maximum compression at which passage ``name`` runs at ``reynolds``."""
+    """Last instant before maximum compression at which passage ``name`` runs at ``reynolds``
+    (its crossing located between the samples, :func:`lumped.reynolds.turbulent_spans`; the
+    history's start if it never exceeds ``reynolds``)."""
     h = unique_times(history)
     h = h[h["time_s"] <= t_stroke_max_s]
-    above = h[h[f"re_{name}"] > reynolds]
-    t_above = float(above["time_s"].iloc[-1]) if len(above) else float(h["time_s"].iloc[0])
-    later = h[h["time_s"] >= t_above]
-    return float(np.interp(reynolds, later[f"re_{name}"].to_numpy()[::-1],
-                           later["time_s"].to_numpy()[::-1]))
+    spans = turbulent_spans(h["time_s"], h[f"re_{name}"], h["stroke_m"], reynolds)
+    return spans.last_above_s if spans.ever_above else float(h["time_s"].iloc[0])
 
 
 def developed_inlet_norm(mesh, j, r_out_m: float) -> float:

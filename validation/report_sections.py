@@ -108,7 +108,7 @@ def reynolds_validity_rows(name: str, frame: pd.DataFrame, limit: float,
             "laminar_after_t_s": spans.last_above_s if above else 0.0,
             "laminar_after_stroke_m": spans.stroke_at_last_m if above else 0.0,
             "re_at_stroke_max": float(end[column]), "t_stroke_max_s": float(end["time_s"]),
-            "bottomed_out": bool(bottomed_out),
+            "bottomed_out": bool(bottomed_out), "limit": float(limit),
         })
     return rows
 
@@ -143,7 +143,10 @@ def _stroke_max_note(row: dict) -> str:
     """Why Re at the maximum stroke matters for this landing."""
     if row["landing"] == CFD_CHECK_LANDING:
         return ("the instant of the paper's 54 MPa check must be laminar for the "
-                "Hagen-Poiseuille comparison with the CFD to mean anything")
+                "Hagen-Poiseuille comparison with the CFD to mean anything; there v = 0, so "
+                "the flows driven by the body vanish and only a spool still moving, or a stroke "
+                "ending on its stop at speed, keeps Re up (the laminar window before it is in "
+                "the section's text)")
     if row["bottomed_out"]:
         return "the landing bottoms out: the stroke ends on the stop at speed, not at rest"
     return "the spool valve still moves at the maximum stroke, driving flow through the holes"
@@ -189,7 +192,7 @@ def validity_sentence(rows: pd.DataFrame) -> str:
     head = (f"Landing {name}: Re peaks at {peak['re_max']:.3g} ({peak['passage']}, "
             f"t = {peak['t_re_max_s']:.4f} s); ")
     t_max = worst["t_stroke_max_s"]
-    if at_end["re_at_stroke_max"] > LAMINAR_LIMIT_HOLE:
+    if at_end["re_at_stroke_max"] > at_end["limit"]:
         return head + (f"the compression ends at t = {t_max:.5f} s with {at_end['passage']} "
                        f"still at Re = {at_end['re_at_stroke_max']:.3g}: the network is never "
                        "laminar as a whole.")

@@ -131,3 +131,17 @@ def test_event_samples_are_inserted_replace_a_close_step_or_leave_the_bounds():
     assert t2.tolist() == [0.0, 1.0, 1.5, 2.0 + 0.5 * PEAK_MIN_SPACING_S, 3.0]
     assert y2[0].tolist() == [0.0, 0.0, 7.0, 7.0, 0.0]
     assert t.tolist() == [0.0, 1.0, 2.0, 3.0] and not y.any()  # the inputs are left alone
+
+
+def test_an_event_row_is_never_replaced_and_never_crowds_a_neighbour():
+    from lumped.simulate import with_event_samples
+    sp = PEAK_MIN_SPACING_S
+    t = np.array([0.0, 1.0, 1.0 + 1.5 * sp, 3.0])
+    y = np.zeros((5, 4))
+    first, second = np.full(5, 1.0), np.full(5, 2.0)
+    # the maximum stroke first; a later event within the spacing of its row is left out
+    t2, y2 = with_event_samples(t, y, [(2.0, first), (2.0 + 0.3 * sp, second)])
+    assert t2.tolist() == [0.0, 1.0, 1.0 + 1.5 * sp, 2.0, 3.0] and y2[0, 3] == 1.0
+    # replacing the step at 1 + 1.5 sp by an event at 1 + 0.9 sp would crowd the step at 1
+    t3, _ = with_event_samples(t, y, [(1.0 + 0.9 * sp, first)])
+    assert t3.tolist() == t.tolist()

@@ -69,3 +69,10 @@ def test_crossings_of_a_landing_agree_with_a_finely_sampled_one(passage):
     assert coarse.stroke_at_last_m == pytest.approx(fine.stroke_at_last_m,
                                                     abs=speed * time_tol_s + 1e-7)
     assert coarse.time_above_s == pytest.approx(fine.time_above_s, rel=5e-3)
+
+
+def test_non_finite_reynolds_is_refused():
+    with pytest.raises(ValueError, match="1 non-finite Re"):
+        turbulent_spans([0.0, 1.0, 2.0], [1000.0, float("nan"), 3000.0], [0.0, 0.1, 0.2])
+    with pytest.raises(ValueError, match="at least one sample"):
+        turbulent_spans([], [], [])
