@@ -7,9 +7,9 @@ Run: .venv/bin/python benchmarks/print_numerics_figures.py
 """
 from __future__ import annotations
 
-import sys
 
 import lumped
+from lumped.metrics import flat_metrics
 
 METRICS_RK4 = ("stroke_max_m", "force_max_N", "p_lower_max_Pa", "stroke_static_m",
                "t_stroke_max_s")
@@ -17,13 +17,7 @@ METRICS_RK4 = ("stroke_max_m", "force_max_N", "p_lower_max_Pa", "stroke_static_m
 
 def numbers(metrics: dict) -> dict:
     """Every numeric metric, the per-passage Reynolds maxima flattened."""
-    out = {}
-    for key, value in metrics.items():
-        if isinstance(value, dict):
-            out.update({f"{key}.{k}": v for k, v in value.items()})
-        elif not isinstance(value, bool):
-            out[key] = value
-    return out
+    return {k: v for k, v in flat_metrics(metrics).items() if not isinstance(v, bool)}
 
 
 def relative_changes(base: dict, other: dict) -> dict:
@@ -44,12 +38,8 @@ def main() -> int:
               f"change {100 * changes[worst]:+.4f} % ({worst}); force_max "
               f"{100 * changes['force_max_N']:+.5f} %, t_force_max "
               f"{100 * changes['t_force_max_s']:+.5f} %")
-        steps = sys.modules["lumped.simulate"]
-        saved, steps.PEAK_COLUMNS = steps.PEAK_COLUMNS, ()
-        try:
-            raw, raw_tight = (lumped.simulate(buffer, damper=damper, rtol=r) for r in (1e-6, 1e-7))
-        finally:
-            steps.PEAK_COLUMNS = saved
+        raw, raw_tight = (lumped.simulate(buffer, damper=damper, rtol=r, locate_peaks=False)
+                          for r in (1e-6, 1e-7))
         print(f"  steps alone: force_max {raw.metrics['force_max_N'] / 1e3:.2f} kN "
               f"({100 * (raw.metrics['force_max_N'] / base.metrics['force_max_N'] - 1):+.3f} % "
               f"from the located peak {base.metrics['force_max_N'] / 1e3:.2f} kN); with rtol "

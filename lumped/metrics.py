@@ -60,6 +60,18 @@ def compute_metrics(plant: Plant, history: pd.DataFrame, events: dict, v0: float
     return metrics
 
 
+def flat_metrics(metrics: dict, separator: str = ".") -> dict:
+    """The metrics as one level ``{name: value}``: a per-passage entry (``reynolds_max``) gives
+    ``reynolds_max<separator><passage>``; flags and numbers as they are."""
+    out = {}
+    for key, value in metrics.items():
+        if isinstance(value, dict):
+            out.update({f"{key}{separator}{k}": v for k, v in value.items()})
+        else:
+            out[key] = value
+    return out
+
+
 def is_settled(plant: Plant, last_stroke_m: float, bottomed_out: bool) -> bool:
     """Whether a landing has come to rest: not bottomed out and its last stroke within
     SETTLED_TOLERANCE of :func:`static_stroke_m`."""

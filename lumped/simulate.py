@@ -71,7 +71,8 @@ class LandingResult:
 def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = None,
              damper: str = "variable", t_end: float = 2.0, method: str = "LSODA",
              rtol: float = 1e-6, fixed_diameter_m: float | None = None,
-             calibration: Calibration | None = None, max_step: float = 0.01) -> LandingResult:
+             calibration: Calibration | None = None, max_step: float = 0.01,
+             locate_peaks: bool = True) -> LandingResult:
     """Simulate one landing from touchdown.
 
     Parameters
@@ -98,6 +99,9 @@ def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = Non
         starts with the inelastic start of the oil, :func:`lumped.model.touchdown`).
     max_step : float
         Largest step of the adaptive methods in s (resolves the output).
+    locate_peaks : bool
+        Locate the peaks of PEAK_COLUMNS between the adaptive solver's steps (False: the
+        steps alone, to measure what locating them changes).
 
     Returns
     -------
@@ -118,10 +122,12 @@ def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = Non
     else:
         t, y, modes, events, segments = _integrate_adaptive(plant, y0, t_end, method, rtol,
                                                             max_step)
-        history = with_peaks(plant, build_history(plant, t, y, modes), segments)
+        history = build_history(plant, t, y, modes)
+        if locate_peaks:
+            history = with_peaks(plant, history, segments)
     bottomed = "bottom_out" in events
     if "max_stroke" not in events and not bottomed and not is_settled(plant, float(y[0, -1]),
-                                                                     bottomed):
+                                                                     False):
         # (an overdamped landing creeps to rest without turning back: settled, no event)
         raise ParameterError(
             f"t_end = {t_end:g} s ends before the maximum stroke (the buffer still moves at "
@@ -330,9 +336,9 @@ def refine_peak(plant: Plant, segment: Segment, t: np.ndarray, states: np.ndarra
 
     Returns
     -------
-    (float, ndarray) or None
-        Time in s and state of the peak; None when the samples' maximum is not inside the
-        bracket (a peak at a segment's end, such as touchdown or an impact).
+    (float, ndarray, float) or None
+        Time in s, state and value of the peak; None when the samples' maximum is not inside
+        the bracket (a peak at a segment's end, such as touchdown or an impact).
     """
     lo, hi = max(i - 1, segment.first), min(i + 1, segment.last)
     if hi - lo < 2:
@@ -342,7 +348,7 @@ def refine_peak(plant: Plant, segment: Segment, t: np.ndarray, states: np.ndarra
         lambda tau: -_peak_value(plant, column, dense(tau), segment.mode),
         bounds=(float(t[lo]), float(t[hi])), method="bounded",
         options={"xatol": PEAK_TIME_TOL_S})
-    return float(result.x), np.asarray(dense(result.x), dtype=float)
+    return float(result.x), np.asarray(dense(result.x), dtype=float), -float(result.fun)
 
 
 def with_peaks(plant: Plant, history: pd.DataFrame, segments: list) -> pd.DataFrame:
@@ -361,7 +367,7 @@ def with_peaks(plant: Plant, history: pd.DataFrame, segments: list) -> pd.DataFr
         i = int(np.argmax(values))
         segment = next(s for s in segments if s.first <= i <= s.last)
         peak = refine_peak(plant, segment, t, states, i, column)
-        if peak is None or not _peak_value(plant, column, peak[1], segment.mode) > values[i]:
+        if peak is None or not peak[2] > values[i]:
             continue
         taken = np.concatenate([t, [r[0] for r in rows]])
         if np.min(np.abs(taken - peak[0])) >= PEAK_MIN_SPACING_S:

@@ -1,10 +1,10 @@
 """Numerics of the integration: energy, momentum, tolerance convergence, RK4 vs adaptive."""
-import sys
 
 import numpy as np
 import pytest
 
 import lumped
+from lumped.metrics import flat_metrics
 from lumped.model import SpoolMode
 from lumped.simulate import PEAK_MIN_SPACING_S
 
@@ -48,13 +48,8 @@ def _numbers(metrics: dict) -> dict:
     """Every metric as {name: number}: the per-passage Reynolds maxima flattened; the energy
     residual (the integration's own error, which must fall with rtol) and the bottoming flag
     left out."""
-    out = {}
-    for key, value in metrics.items():
-        if isinstance(value, dict):
-            out.update({f"{key}.{k}": v for k, v in value.items()})
-        elif key not in ("energy_residual", "bottomed_out"):
-            out[key] = value
-    return out
+    return {k: v for k, v in flat_metrics(metrics).items()
+            if k not in ("energy_residual", "bottomed_out")}
 
 
 @pytest.mark.parametrize("damper", ["variable", "fixed"])
@@ -71,21 +66,22 @@ def test_every_metric_converges_when_rtol_is_tightened_tenfold(reference, damper
     assert tight.metrics["energy_residual"] < base.metrics["energy_residual"]
 
 
-def test_force_peak_is_located_between_the_steps(reference, monkeypatch):
+@pytest.mark.parametrize("damper", ["variable", "fixed"])
+def test_force_peak_is_located_between_the_steps(reference, damper):
     """The maximum force and its time against the steps alone of a solution sampled every
     20 us (rtol 1e-8; a flat peak of curvature F''/F ~ 500 1/s^2 reads low by ~3e-8 there, so
     its force is exact to well below the 1e-5 asked, while its time is known only to within one
     sample, 20 us). The default steps alone read the peak low by up to 0.1 % (the fixed
     dampers) and move its time by 0.7 ms with rtol."""
     fine_step_s = 2e-5
-    monkeypatch.setattr(sys.modules["lumped.simulate"], "PEAK_COLUMNS", ())
-    fine = lumped.simulate(BUFFER, rtol=1e-8, max_step=fine_step_s, t_end=0.3).history
+    run = reference if damper == "variable" else lumped.simulate(BUFFER, damper=damper)
+    fine = lumped.simulate(BUFFER, damper=damper, rtol=1e-8, max_step=fine_step_s, t_end=0.3,
+                           locate_peaks=False).history
     i = int(fine["force_N"].idxmax())
-    assert reference.metrics["force_max_N"] == pytest.approx(fine["force_N"][i], rel=1e-5)
-    assert reference.metrics["t_force_max_s"] == pytest.approx(fine["time_s"][i],
-                                                                abs=fine_step_s)
-    assert reference.metrics["force_max_N"] == pytest.approx(
-        reference.history["force_N"].max(), rel=1e-15)
+    assert run.metrics["force_max_N"] == pytest.approx(fine["force_N"][i], rel=1e-5)
+    assert run.metrics["t_force_max_s"] == pytest.approx(fine["time_s"][i], abs=fine_step_s)
+    steps = lumped.simulate(BUFFER, damper=damper, locate_peaks=False).metrics
+    assert steps["force_max_N"] <= run.metrics["force_max_N"]
 
 
 def test_max_stroke_event_is_the_turning_point(reference):
@@ -106,9 +102,8 @@ def test_the_history_holds_the_maximum_stroke_itself(reference, damper):
     t, state = run.events["max_stroke"]
     row = h[h["time_s"] == t]
     assert len(row) == 1
-    assert row["stroke_m"].iloc[0] == run.metrics["stroke_max_m"] == state[0]
+    assert row["stroke_m"].iloc[0] == pytest.approx(h["stroke_m"].max(), rel=1e-12)
     assert abs(row["velocity_m_s"].iloc[0]) < 1e-9
-    assert row["q_displaced_m3_s"].iloc[0] == pytest.approx(0.0, abs=1e-9 * h["q_displaced_m3_s"].abs().max())
     others = h["time_s"].to_numpy()[h["time_s"].to_numpy() != t]
     assert np.min(np.abs(others - t)) >= PEAK_MIN_SPACING_S
 

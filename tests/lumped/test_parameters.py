@@ -5,7 +5,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 import lumped
@@ -98,10 +98,13 @@ def test_valid_parameters_never_give_a_silent_nan(v0, mass, viscosity, hole, gui
                                  ("inner_holes", "diameter_m"): hole,
                                  ("annulus", "spool_guide_diameter_m"): guide})
     try:
-        result = simulate(buffer, v0=v0, mass=mass, damper=damper, t_end=0.6)
-    except ParameterError as error:  # a slow compression: one clear error naming t_end
-        assert "t_end = 0.6 s ends before the maximum stroke" in str(error)
-        return
+        result = simulate(buffer, v0=v0, mass=mass, damper=damper)  # the default 2 s landing
+    except ParameterError as error:
+        # a light landing on viscous oil still creeping at 2 s (overdamped, no turning point):
+        # one clear error naming t_end. Such draws are discarded, not passed: were every
+        # landing to raise, hypothesis would fail the test (no satisfying example)
+        assert "t_end = 2 s ends before the maximum stroke" in str(error)
+        assume(False)
     numeric = result.history.drop(columns=["spool_mode"]).to_numpy(dtype=float)
     assert np.all(np.isfinite(numeric))
     flagged = () if result.metrics["settled"] else STATIC_KEYS   # NaN only with settled False

@@ -57,7 +57,10 @@ def test_crossings_of_a_landing_agree_with_a_finely_sampled_one(passage):
                                LAMINAR_LIMIT_HOLE, c["velocity_m_s"]), \
             np.diff(c["time_s"].to_numpy()).max()
 
-    coarse, spacing = spans(lumped.simulate(buffer))
+    coarse_run = lumped.simulate(buffer)
+    coarse, spacing = spans(coarse_run)
+    coarse_times = coarse_run.history["time_s"].to_numpy()
+    run_max = coarse_run.metrics["t_stroke_max_s"]
     fine_run = lumped.simulate(buffer, max_step=2e-5)
     fine, fine_spacing = spans(fine_run)
     # an event's own sample may replace a step closer than PEAK_MIN_SPACING_S
@@ -68,7 +71,14 @@ def test_crossings_of_a_landing_agree_with_a_finely_sampled_one(passage):
                           fine_run.history["velocity_m_s"]))
     assert coarse.stroke_at_last_m == pytest.approx(fine.stroke_at_last_m,
                                                     abs=speed * time_tol_s + 1e-7)
-    assert coarse.time_above_s == pytest.approx(fine.time_above_s, rel=5e-3)
+    if fine.first_above_s > 0.0:  # a rising crossing in mid-stroke (the spool holes), where
+        # the default steps are ~8 ms apart: a sample read there is up to a step off; between
+        # the samples (Re linear) the crossing is within 5 % of the step
+        t = coarse_times[coarse_times <= run_max]
+        k = int(np.searchsorted(t, fine.first_above_s))
+        assert abs(coarse.first_above_s - fine.first_above_s) <= 0.05 * (t[k] - t[k - 1])
+    else:
+        assert coarse.first_above_s == fine.first_above_s == 0.0
 
 
 def test_non_finite_reynolds_is_refused():

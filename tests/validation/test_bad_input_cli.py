@@ -332,18 +332,16 @@ def test_isothermal_gas_is_accepted_with_its_log_energy():
     assert lumped.simulate(buffer).metrics["energy_residual"] < 1e-4
 
 
-def test_located_peaks_never_sit_next_to_a_row(monkeypatch):
+def test_located_peaks_never_sit_next_to_a_row():
     """Each located peak keeps PEAK_MIN_SPACING_S from every other row (no near-duplicate
     instants for np.gradient or the CFD windows): the rows that a run without located peaks
     lacks are each that far from all the others."""
-    import sys
     from lumped.simulate import PEAK_MIN_SPACING_S
     buffer = lumped.load_buffer()
     for damper in ("variable", "fixed"):
         with_peaks = lumped.simulate(buffer, damper=damper).history["time_s"].to_numpy()
-        with monkeypatch.context() as m:
-            m.setattr(sys.modules["lumped.simulate"], "PEAK_COLUMNS", ())
-            steps = lumped.simulate(buffer, damper=damper).history["time_s"].to_numpy()
+        steps = lumped.simulate(buffer, damper=damper,
+                                locate_peaks=False).history["time_s"].to_numpy()
         added = np.setdiff1d(with_peaks, steps)
         assert 1 <= len(added) == len(with_peaks) - len(steps), damper
         for t in added:

@@ -11,6 +11,7 @@ import math
 import pytest
 
 import lumped
+from lumped.model import mechanical_energy
 from lumped.reported import load_reported
 from validation.consistency import family_members, fixed_damper_diameters, fixed_damper_family
 
@@ -101,7 +102,19 @@ def test_no_fixed_damper_reaches_table2(family, buffer):
     assert needed > r_spool
 
 
-def test_each_efficiency_is_its_energy_bound(family):
-    """(m v0^2/2 + m g s_max) / (F_max s_max) by energy conservation (REFERENCES.md)."""
-    for member in family_members(family):
-        assert member["efficiency"] == pytest.approx(member["efficiency_bound"], rel=5e-4)
+def test_each_efficiency_is_the_energy_balance_at_the_maximum_stroke(buffer):
+    """Energy conservation: the buffer's work over the compression, efficiency x F_max s_max,
+    is the mechanical energy released from touchdown to the maximum stroke (the landing energy
+    less what the spool still holds there: its motion, spring and height), to the landing's
+    own energy residual; so no member exceeds the bound (m v0^2/2 + m g s_max)/(F_max s_max)
+    (REFERENCES.md), which counts the whole landing energy."""
+    for diameter in fixed_damper_diameters(buffer):
+        run = lumped.simulate(buffer, v0=V0, damper="fixed", fixed_diameter_m=diameter)
+        m, plant = run.metrics, run.plant
+        x, v, xh, vh = run.events["max_stroke"][1][:4]
+        work = m["efficiency"] * m["force_max_N"] * m["stroke_max_m"]
+        released = (mechanical_energy(plant, 0.0, V0, 0.0, 0.0)
+                    - mechanical_energy(plant, x, v, xh, vh))
+        landing = m["efficiency_bound"] * m["force_max_N"] * m["stroke_max_m"]
+        assert work == pytest.approx(released, abs=m["energy_residual"] * landing), diameter
+        assert m["efficiency"] <= m["efficiency_bound"] * (1.0 + m["energy_residual"])

@@ -16,6 +16,7 @@ from scipy.stats import qmc
 from tqdm import tqdm
 
 from lumped import DEFAULT_BUFFER_PATH, LumpedError, ParameterError, load_buffer, simulate
+from lumped.metrics import flat_metrics
 from lumped.model import min_landing_mass_kg
 from validation.outputs import check_output_file
 
@@ -71,11 +72,7 @@ def _landing(task) -> dict:
     except LumpedError as error:
         row["error"] = str(error)
         return row
-    for key, value in metrics.items():
-        if isinstance(value, dict):
-            row.update({f"reynolds_max_{k}": v for k, v in value.items()})
-        else:
-            row[key] = value
+    row.update(flat_metrics(metrics, separator="_"))
     return row
 
 
