@@ -4,9 +4,9 @@ inertance factors."""
 from __future__ import annotations
 
 import math
-import tomllib
 from pathlib import Path
 
+from lumped.datafile import read_toml
 from lumped.errors import ParameterError
 from lumped.model import INERTANCE_GROUPS, PASSAGES, Calibration, require_whole_inertance_group
 
@@ -30,13 +30,7 @@ def load_calibration(path: str | Path) -> Calibration:
         Unknown passage, missing or non-positive factor, unreadable file (named in the message).
     """
     path = Path(path)
-    try:
-        raw = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (FileNotFoundError, tomllib.TOMLDecodeError) as error:
-        raise ParameterError(f"cannot read calibration file {path}: {error}") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as error:
-        raise ParameterError(f"cannot read calibration file {path}: not a TOML text file "
-                             f"({type(error).__name__})") from None
+    raw = read_toml(path, "calibration file")
     unknown = sorted(set(raw) - set(CALIBRATION_SECTIONS))
     if unknown:
         raise ParameterError(f"{path}: unknown section [{unknown[0]}] in a calibration file "

@@ -1,13 +1,35 @@
-"""Rewrite values in a buffer data file in place, keeping its comments and provenance."""
+"""Read the project's TOML data files with one clear error; rewrite values in a buffer data
+file in place, keeping its comments and provenance."""
 from __future__ import annotations
 
 import re
+import tomllib
 from pathlib import Path
 
 from lumped.errors import ParameterError
 
 _SECTION = re.compile(r"^\s*\[([A-Za-z0-9_]+)\]\s*$")
 _VALUE = re.compile(r"^(\s*(?P<key>[A-Za-z0-9_]+)\s*=\s*\{\s*value\s*=\s*)(?P<value>[^,}]+)(.*)$")
+
+
+def read_toml(path: str | Path, what: str) -> dict:
+    """The TOML table of ``path``, a ``what`` ("parameter file", "calibration file").
+
+    Raises
+    ------
+    ParameterError
+        One message naming the file: missing, a folder or unreadable, not text, not TOML.
+    """
+    path = Path(path)
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except FileNotFoundError:
+        raise ParameterError(f"{what} not found: {path}") from None
+    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as error:
+        raise ParameterError(f"{path}: {what} cannot be read as a TOML text file "
+                             f"({type(error).__name__})") from None
+    except tomllib.TOMLDecodeError as error:
+        raise ParameterError(f"{path}: {what} is not valid TOML: {error}") from None
 
 
 def update_values(path: str | Path, updates: dict[tuple[str, str], float],

@@ -35,7 +35,6 @@ TARGETS = (
     ("landing_3ms_variable", "p_lower_max_Pa", 0.05),
     ("landing_3ms_variable", "p_gas_max_Pa", 0.03),
 )
-FIT_T_END_S = 2.0  # the default landing: a trial parameter may stretch the compression
 
 
 @dataclass(frozen=True)
@@ -49,12 +48,20 @@ class FitResult:
     on_bound: tuple[str, ...] = ()
 
     @property
+    def problems(self) -> tuple[str, ...]:
+        """Why the fit does not reproduce the paper: parameters held by their bound, residuals
+        beyond their tolerance (empty when it does)."""
+        return tuple([f"{name} ends on its bound" for name in self.on_bound]
+                     + [f"{name} is {value:+.3g} tolerances off"
+                        for name, value in self.residuals.items() if abs(value) > 1.0])
+
+    @property
     def acceptable(self) -> bool:
         """Every residual within its tolerance and no parameter held by its bound."""
-        return not self.on_bound and all(abs(r) <= 1.0 for r in self.residuals.values())
+        return not self.problems
 
 
-def landing_metrics(buffer: BufferParameters, landing: str, t_end: float = FIT_T_END_S) -> dict:
+def landing_metrics(buffer: BufferParameters, landing: str) -> dict:
     """Metrics of one of the paper's landings named as in data/paper_reported.toml."""
     damper = "fixed" if "fixed" in landing else "variable"
     diameter = None
@@ -62,8 +69,7 @@ def landing_metrics(buffer: BufferParameters, landing: str, t_end: float = FIT_T
         diameter = float(landing.rsplit("_", 1)[1].replace("0p", "0."))
     v0 = 5.0 if "5ms" in landing else 3.0
     try:
-        return simulate(buffer, v0=v0, damper=damper, fixed_diameter_m=diameter,
-                        t_end=t_end).metrics
+        return simulate(buffer, v0=v0, damper=damper, fixed_diameter_m=diameter).metrics
     except ParameterError as error:
         trial = ", ".join(f"[{s}] {k} = {getattr(getattr(buffer, s), k):.6g}" for s, k in FITTED)
         raise ParameterError(f"fit: the {landing} landing with the trial {trial} ({buffer.path}) "

@@ -51,8 +51,8 @@ from lumped.gas import polytropic_energy
 from lumped.parameters import BufferParameters
 from lumped.passages import (annulus_conductance_kernel, annulus_inertance_kernel,
                              annulus_inner_wall_force_kernel, couette_flow_rate_kernel,
-                             hagen_poiseuille_kernel, parallel_inertance, slow_change_inertance,
-                             tube_inertance_kernel)
+                             disc_area_m2, hagen_poiseuille_kernel, parallel_inertance,
+                             slow_change_inertance, tube_inertance_kernel)
 
 PASSAGES = ("inner_holes", "flow_hole", "spool_holes", "annulus", "one_way_valve")
 DAMPERS = ("variable", "fixed")
@@ -202,7 +202,7 @@ def build_plant(buffer: BufferParameters, mass_kg: float | None = None, damper: 
         g_valve_m3_s_Pa=_hole_conductance(buffer.one_way_valve, oil.viscosity_Pa_s,
                                           calibration.factor("one_way_valve")),
         annulus_factor=calibration.factor("annulus"),
-        spool_area_m2=math.pi * buffer.spool.upper_end_diameter_m**2 / 4.0,
+        spool_area_m2=disc_area_m2(buffer.spool.upper_end_diameter_m),
         guide_radius_m=ann.spool_guide_diameter_m / 2.0,
         bore_large_m=large / 2.0,
         bore_small_m=small / 2.0,

@@ -8,11 +8,12 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from lumped.datafile import read_toml
 from lumped.errors import GeometryError, ParameterError
+from lumped.passages import disc_area_m2
 
 DEFAULT_BUFFER_PATH = Path(__file__).resolve().parent.parent / "data" / "buffer.toml"
 SOURCE_KINDS = ("Table", "Sec.", "derived", "assumed", "calibrated")
@@ -164,15 +165,7 @@ def load_buffer(path: str | Path = DEFAULT_BUFFER_PATH) -> BufferParameters:
         An impossible geometry (the message names the keys and the file).
     """
     path = Path(path)
-    try:
-        raw = tomllib.loads(path.read_text(encoding="utf-8"))
-    except FileNotFoundError:
-        raise ParameterError(f"parameter file not found: {path}") from None
-    except (IsADirectoryError, PermissionError, UnicodeDecodeError) as error:
-        raise ParameterError(f"{path}: cannot be read as a TOML text file "
-                             f"({type(error).__name__})") from None
-    except tomllib.TOMLDecodeError as error:
-        raise ParameterError(f"{path}: not valid TOML: {error}") from None
+    raw = read_toml(path, "parameter file")
     unknown = sorted(set(raw) - set(SCHEMA))
     if unknown:
         raise ParameterError(f"{path}: unknown section [{unknown[0]}]")
@@ -261,32 +254,31 @@ def _check_geometry(b: BufferParameters, path: str) -> None:
              "[annulus] chamber_large_diameter_m": b.annulus.chamber_large_diameter_m}
     bores.update({f"[annulus] fixed_chamber_diameters_m[{i}]": d
                   for i, d in enumerate(b.annulus.fixed_chamber_diameters_m)})
+    inner, outer = b.cylinders.inner_cylinder_bore_m, b.cylinders.outer_cylinder_bore_m
     for label, bore in bores.items():
         if guide >= bore:
             raise GeometryError(f"{path}: [annulus] spool_guide_diameter_m = {guide} m is not "
                                 f"smaller than {label} = {bore} m: the annular gap would be <= 0")
-    if b.annulus.chamber_small_diameter_m > b.annulus.chamber_large_diameter_m:
-        raise GeometryError(f"{path}: [annulus] chamber_small_diameter_m exceeds "
-                            "chamber_large_diameter_m")
-    inner, outer = b.cylinders.inner_cylinder_bore_m, b.cylinders.outer_cylinder_bore_m
-    if inner >= outer:
-        raise GeometryError(f"{path}: [cylinders] inner_cylinder_bore_m = {inner} m is not "
-                            f"smaller than outer_cylinder_bore_m = {outer} m: the inner "
-                            "cylinder slides inside the outer one")
-    for label, bore in bores.items():
         if bore >= inner:
             raise GeometryError(f"{path}: {label} = {bore} m is not smaller than [cylinders] "
                                 f"inner_cylinder_bore_m = {inner} m: the annular chamber lies "
                                 "inside the inner cylinder")
-    plate = math.pi * inner**2 / 4.0
-    holes = sum(getattr(b, name).count * math.pi * getattr(b, name).diameter_m**2 / 4.0
+    if b.annulus.chamber_small_diameter_m > b.annulus.chamber_large_diameter_m:
+        raise GeometryError(f"{path}: [annulus] chamber_small_diameter_m exceeds "
+                            "chamber_large_diameter_m")
+    if inner >= outer:
+        raise GeometryError(f"{path}: [cylinders] inner_cylinder_bore_m = {inner} m is not "
+                            f"smaller than outer_cylinder_bore_m = {outer} m: the inner "
+                            "cylinder slides inside the outer one")
+    plate = disc_area_m2(inner)
+    holes = sum(getattr(b, name).count * disc_area_m2(getattr(b, name).diameter_m)
                 for name in ("inner_holes", "flow_hole"))
     if holes >= plate:
         raise GeometryError(f"{path}: [inner_holes] and [flow_hole] open {holes:.4g} m^2, not "
                             f"less than the inner cylinder's bore area {plate:.4g} m^2 (count "
                             "x diameter_m too large)")
-    spool_holes = b.spool_holes.count * math.pi * b.spool_holes.diameter_m**2 / 4.0
-    if spool_holes >= math.pi * b.spool.upper_end_diameter_m**2 / 4.0:
+    spool_holes = b.spool_holes.count * disc_area_m2(b.spool_holes.diameter_m)
+    if spool_holes >= disc_area_m2(b.spool.upper_end_diameter_m):
         raise GeometryError(f"{path}: [spool_holes] count x diameter_m open {spool_holes:.4g} "
                             "m^2, not less than the spool's area ([spool] upper_end_diameter_m)")
     n = b.gas.polytropic_index
@@ -297,7 +289,7 @@ def _check_geometry(b: BufferParameters, path: str) -> None:
     if b.spool.upper_end_diameter_m >= b.cylinders.inner_cylinder_bore_m:
         raise GeometryError(f"{path}: [spool] upper_end_diameter_m is not smaller than "
                             "[cylinders] inner_cylinder_bore_m: the spool is wider than its bore")
-    outer_area = math.pi * b.cylinders.outer_cylinder_bore_m**2 / 4.0
+    outer_area = disc_area_m2(b.cylinders.outer_cylinder_bore_m)
     if b.cylinders.effective_area_m2 >= outer_area:
         raise GeometryError(f"{path}: [cylinders] effective_area_m2 is not smaller than the "
                             "outer cylinder's bore area")

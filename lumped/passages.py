@@ -22,6 +22,11 @@ import math
 from lumped.errors import GeometryError, ParameterError
 
 
+def disc_area_m2(diameter_m: float) -> float:
+    """Area of a circle of diameter ``diameter_m``, pi d^2 / 4, in m^2 (a hole, a bore)."""
+    return math.pi * diameter_m * diameter_m / 4.0
+
+
 def _require_positive(name: str, value: float) -> float:
     """Return ``value`` as float, or raise ParameterError naming ``name``."""
     value = float(value)
@@ -92,7 +97,7 @@ def tube_inertance(diameter_m: float, length_m: float, density_kg_m3: float, cou
 def tube_inertance_kernel(d: float, length: float, rho: float, count: float = 1.0,
                           factor: float = 1.0) -> float:
     """Unchecked kernel of :func:`tube_inertance`: c rho L / (n pi D^2 / 4)."""
-    return passage_inertance_kernel(math.pi * d * d / 4.0, length, rho, count, factor)
+    return passage_inertance_kernel(disc_area_m2(d), length, rho, count, factor)
 
 
 def passage_inertance_kernel(flow_area_m2: float, length: float, rho: float,
@@ -286,7 +291,7 @@ def annulus_inner_wall_force_kernel(r_i: float, r_o: float, length: float, mu: f
 def hole_reynolds(flow_rate_m3_s: float, diameter_m: float, density_kg_m3: float,
                   viscosity_Pa_s: float, count: int = 1) -> float:
     """Reynolds number rho V D / mu of one of ``count`` parallel round holes sharing Q."""
-    area = math.pi * diameter_m**2 / 4.0
+    area = disc_area_m2(diameter_m)
     speed = abs(flow_rate_m3_s) / (count * area)
     return density_kg_m3 * speed * diameter_m / viscosity_Pa_s
 
@@ -294,6 +299,6 @@ def hole_reynolds(flow_rate_m3_s: float, diameter_m: float, density_kg_m3: float
 def annulus_reynolds(flow_rate_m3_s: float, inner_radius_m: float, outer_radius_m: float,
                      density_kg_m3: float, viscosity_Pa_s: float) -> float:
     """Reynolds number rho V D_h / mu of an annulus, D_h = 2 (r_o - r_i)."""
-    area = math.pi * (outer_radius_m**2 - inner_radius_m**2)
+    area = annulus_flow_area_m2(inner_radius_m, outer_radius_m)
     speed = abs(flow_rate_m3_s) / area
     return density_kg_m3 * speed * 2.0 * (outer_radius_m - inner_radius_m) / viscosity_Pa_s

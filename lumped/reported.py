@@ -1,9 +1,9 @@
 """The numbers the paper reports (data/paper_reported.toml), with where it reports them."""
 from __future__ import annotations
 
-import tomllib
 from pathlib import Path
 
+from lumped.datafile import read_toml
 from lumped.errors import ParameterError
 
 DEFAULT_REPORTED_PATH = Path(__file__).resolve().parent.parent / "data" / "paper_reported.toml"
@@ -12,10 +12,7 @@ DEFAULT_REPORTED_PATH = Path(__file__).resolve().parent.parent / "data" / "paper
 def load_reported(path: str | Path = DEFAULT_REPORTED_PATH, with_sources: bool = False) -> dict:
     """Return {landing: {metric: value}} (SI), or {landing: {metric: (value, where)}}."""
     path = Path(path)
-    try:
-        raw = tomllib.loads(path.read_text(encoding="utf-8"))
-    except (FileNotFoundError, tomllib.TOMLDecodeError) as error:
-        raise ParameterError(f"cannot read reported values {path}: {error}") from None
+    raw = read_toml(path, "file of reported values")
     out = {}
     for landing, table in raw.items():
         out[landing] = {}

@@ -83,6 +83,17 @@ class TurbulentSpans:
     def ever_above(self) -> bool:
         return not math.isnan(self.first_above_s)
 
+    @property
+    def laminar_after_s(self) -> float:
+        """From when on Re stays at or below the limit, s: 0 if it never exceeds it; the last
+        sample if it is still above there (``ends_above``)."""
+        return self.last_above_s if self.ever_above else 0.0
+
+    @property
+    def laminar_after_stroke_m(self) -> float:
+        """The stroke at :attr:`laminar_after_s`, m (0 if never above)."""
+        return self.stroke_at_last_m if self.ever_above else 0.0
+
 
 def _hermite(x0, x1, v0, v1, dt, s):
     """Cubic Hermite interpolation of x between two samples with slopes v, at fraction s."""

@@ -160,8 +160,8 @@ def write_calibration(path: str | Path, loop: LoopResult, buffer, version: str,
 def parameter_file_mismatch(calibration_path: str | Path, buffer) -> str | None:
     """A warning when ``calibration_path`` records another parameter file than ``buffer``'s
     (by its [provenance] parameter_file_sha256); None when they match or none is recorded."""
-    import tomllib
-    recorded = tomllib.loads(Path(calibration_path).read_text(encoding="utf-8")).get(
+    from lumped.datafile import read_toml
+    recorded = read_toml(calibration_path, "calibration file").get(
         "provenance", {}).get("parameter_file_sha256")
     if not recorded or recorded == file_sha256(buffer.path):
         return None

@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -27,6 +26,7 @@ import pandas as pd
 import lumped
 from flow2d.errors import CaseError
 from lumped.calibration import load_calibration
+from lumped.datafile import read_toml
 from lumped.model import Calibration, network
 from lumped.passages import parallel_inertance, passage_inertance_kernel
 from lumped.reported import load_reported
@@ -93,9 +93,9 @@ def calibration_for(path: Path | None) -> tuple[Calibration | None, dict, str]:
     path = Path(path) if path else DEFAULT_CALIBRATION
     if not path.is_file():
         return None, {}, "none (Hagen-Poiseuille): data/calibration.toml is missing"
-    raw = tomllib.loads(path.read_text(encoding="utf-8"))
     from validation.calibration_file import _relative
-    return load_calibration(path), raw, _relative(path)
+    calibration = load_calibration(path)  # one clear error for a bad file, before the raw read
+    return calibration, read_toml(path, "calibration file"), _relative(path)
 
 
 def quasi_steady(calibration: Calibration | None) -> Calibration | None:

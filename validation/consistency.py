@@ -124,7 +124,7 @@ def fixed_damper_family(buffer: BufferParameters, v0_m_s: float = 3.0,
         result = simulate(buffer, v0=v0_m_s, damper="fixed", fixed_diameter_m=diameter)
         m = result.metrics
         members[f"d={diameter:.4f} m"] = {
-            "diameter_m": diameter,
+            "diameter_m": diameter, "table2": diameter in buffer.annulus.fixed_chamber_diameters_m,
             "gap_m": (diameter - buffer.annulus.spool_guide_diameter_m) / 2.0,
             "touchdown_force_N": float(result.history["force_N"].iloc[0]),
             "force_max_N": m["force_max_N"], "t_force_max_s": m["t_force_max_s"],
@@ -156,15 +156,11 @@ def laminar_validity(result) -> dict:
     for col in REYNOLDS_COLUMNS:
         spans = turbulent_spans(compression["time_s"], compression[col], x, LAMINAR_LIMIT_HOLE,
                                 compression["velocity_m_s"])
-        if spans.ends_above:
-            laminar_after = None
-        else:
-            laminar_after = spans.stroke_at_last_m if spans.ever_above else 0.0
         out[col[3:]] = {
             "re_max": float(h[col].max()),
             "re_at_max_stroke": float(h[col].iloc[i_peak]),
             "turbulent_share_of_compression": spans.stroke_above_m / float(x[-1] - x[0]),
-            "laminar_after_stroke_m": laminar_after,
+            "laminar_after_stroke_m": None if spans.ends_above else spans.laminar_after_stroke_m,
         }
     return out
 

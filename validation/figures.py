@@ -209,17 +209,15 @@ def integrator_comparison_figure(buffer, path: str | Path) -> Path:
     return _finish_pair(fig, (ax1, ax2), path)
 
 
-def fixed_damper_family_figure(family: dict, table2_diameters_m: tuple[float, float],
-                               path: str | Path) -> Path:
+def fixed_damper_family_figure(family: dict, path: str | Path) -> Path:
     """Maximum force and efficiency of every fixed damper against its radial gap, with the
     variable damper, the closed-form touchdown bound and Table 2's reported fixed dampers.
 
     Parameters
     ----------
     family : dict
-        :func:`validation.consistency.fixed_damper_family`'s result.
-    table2_diameters_m : (float, float)
-        Chamber diameters in m of Table 2's two fixed dampers (data/buffer.toml).
+        :func:`validation.consistency.fixed_damper_family`'s result (Table 2's two diameters
+        are among its members).
     path : str or Path
         PNG to write (folders made).
     """
@@ -238,12 +236,10 @@ def fixed_damper_family_figure(family: dict, table2_diameters_m: tuple[float, fl
                 label="model: variable damper")
     ax2.semilogx(gap_mm, [m["efficiency"] for m in members], "o-", label="model: fixed damper")
     ax2.axhline(family["variable_efficiency"], color="tab:green", label="model: variable damper")
-    guide = members[0]["diameter_m"] - 2 * members[0]["gap_m"]
-    for key, diameter in zip(("landing_3ms_fixed_0p10", "landing_3ms_fixed_0p12"),
-                             table2_diameters_m):
-        gap = 1e3 * (diameter - guide) / 2
-        ax1.plot([gap], [paper[key]["force_max_N"] / 1e3], **PAPER_STYLE)
-        ax2.plot([gap], [paper[key]["efficiency"]], **PAPER_STYLE)
+    for key, member in zip(("landing_3ms_fixed_0p10", "landing_3ms_fixed_0p12"),
+                           [m for m in members if m["table2"]]):
+        ax1.plot([1e3 * member["gap_m"]], [paper[key]["force_max_N"] / 1e3], **PAPER_STYLE)
+        ax2.plot([1e3 * member["gap_m"]], [paper[key]["efficiency"]], **PAPER_STYLE)
     ax1.plot([], [], label="paper: Table 2, fixed d = 0.10 / 0.12 m", **PAPER_STYLE)
     ax2.plot([], [], label="paper: Table 2, fixed d = 0.10 / 0.12 m", **PAPER_STYLE)
     ax1.set(xlabel="radial gap of the fixed damper (mm)", ylabel="maximum force (kN)",

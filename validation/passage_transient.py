@@ -71,12 +71,12 @@ def hole_flow_function(history, name: str, count: int):
 
 def transient_start_s(history, name: str, t_stroke_max_s: float, reynolds: float) -> float:
     """Last instant before maximum compression at which passage ``name`` runs at ``reynolds``
-    (its crossing located between the samples, :func:`lumped.reynolds.turbulent_spans`; the
-    history's start if it never exceeds ``reynolds``)."""
+    (its crossing located between the samples, :func:`lumped.reynolds.turbulent_spans`; 0 if
+    it never exceeds ``reynolds``)."""
     h = unique_times(history)
     h = h[h["time_s"] <= t_stroke_max_s]
     spans = turbulent_spans(h["time_s"], h[f"re_{name}"], h["stroke_m"], reynolds)
-    return spans.last_above_s if spans.ever_above else float(h["time_s"].iloc[0])
+    return spans.laminar_after_s  # the history starts at touchdown, t = 0
 
 
 def developed_inlet_norm(mesh, j, r_out_m: float) -> float:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import pandas as pd
 
+from lumped.derive import gas_column_length
 from lumped.reported import load_reported
 
 from validation.checks import Check, make_check
@@ -18,11 +19,6 @@ from validation.report_model import Figure, Section, Table
 
 PAPER = "paper (data/paper_reported.toml)"
 CONSISTENCY_PREFIX = "paper_consistency."
-
-
-def _column_length_m(p0_Pa: float, p_Pa: float, stroke_m: float, n: float) -> float:
-    """Gas column l_a0 that eq. 8, P = P0 (l / (l - x))^n, gives for pressure P at stroke x."""
-    return stroke_m / (1.0 - (p0_Pa / p_Pa) ** (1.0 / n))
 
 
 def overload_checks(buffer, rep: dict) -> list[Check]:
@@ -54,8 +50,8 @@ def static_checks(buffer, rep: dict) -> list[Check]:
     v = buffer.vehicle
     weight = (v.vehicle_mass_kg + v.inner_cylinder_mass_kg + v.spool_mass_kg) * v.gravity_m_s2
     p0, n = buffer.gas.initial_pressure_Pa, buffer.gas.polytropic_index
-    l_peak = _column_length_m(p0, land["p_gas_max_Pa"], land["stroke_max_m"], n)
-    l_static = _column_length_m(p0, land["p_static_Pa"], land["stroke_static_m"], n)
+    l_peak = gas_column_length(p0, n, [land["stroke_max_m"]], [land["p_gas_max_Pa"]])
+    l_static = gas_column_length(p0, n, [land["stroke_static_m"]], [land["p_static_Pa"]])
     return [
         make_check("paper_static_force_equals_weight", "static resistant force",
                    land["force_static_N"], weight,
@@ -127,8 +123,8 @@ def fixed_family_parts(ctx) -> tuple[Table, Figure | None, str]:
     except ImportError:
         figure = None
     else:
-        path = fixed_damper_family_figure(family, ctx.buffer.annulus.fixed_chamber_diameters_m,
-                                          ctx.figure_dir / "consistency" / "fixed_damper_family.png")
+        path = fixed_damper_family_figure(
+            family, ctx.figure_dir / "consistency" / "fixed_damper_family.png")
         figure = Figure("fixed_damper_family", path, "every fixed damper against Table 2: maximum "
                         "force and efficiency against the radial gap")
     return table, figure, fixed_family_paragraph(family)

@@ -99,21 +99,20 @@ def reynolds_validity_rows(name: str, frame: pd.DataFrame, limit: float,
     for column in [c for c in frame.columns if c.startswith("re_")]:
         spans = turbulent_spans(frame["time_s"], frame[column], frame["stroke_m"], limit,
                                 frame["velocity_m_s"])
-        above = spans.ever_above
         rows.append({
             "landing": name, "passage": column[3:],
             "re_max": float(frame[column].max()),
             "t_re_max_s": float(frame["time_s"].iloc[int(frame[column].to_numpy().argmax())]),
             "laminar_fraction_of_time": 1.0 - spans.time_above_s / span_s if span_s > 0 else 1.0,
-            "laminar_after_t_s": spans.last_above_s if above else 0.0,
-            "laminar_after_stroke_m": spans.stroke_at_last_m if above else 0.0,
+            "laminar_after_t_s": spans.laminar_after_s,
+            "laminar_after_stroke_m": spans.laminar_after_stroke_m,
             "re_at_stroke_max": float(end[column]), "t_stroke_max_s": float(end["time_s"]),
             "bottomed_out": bool(bottomed_out), "limit": float(limit),
         })
     return rows
 
 
-def reynolds_checks(row: dict, limit: float) -> list:
+def reynolds_checks(row: dict) -> list:
     """Two checks per passage and landing.
 
     ``reynolds_<landing>_<passage>`` (non-gating finding): the largest Re of the compression
@@ -130,11 +129,11 @@ def reynolds_checks(row: dict, limit: float) -> list:
              f"{100 * row['laminar_fraction_of_time']:.0f}% of the compression time")
     return [
         make_check(f"reynolds_{tag}", f"max Re, {row['passage']}, compression, {row['landing']}",
-                   row["re_max"], limit, REYNOLDS_SOURCE, 0.0, kind="bound",
+                   row["re_max"], row["limit"], REYNOLDS_SOURCE, 0.0, kind="bound",
                    note=f"peak at t = {row['t_re_max_s']:.4f} s; {where}", gating=False),
         make_check(f"reynolds_at_stroke_max_{tag}",
                    f"Re at maximum stroke, {row['passage']}, {row['landing']}",
-                   row["re_at_stroke_max"], limit, REYNOLDS_SOURCE, 0.0, kind="bound",
+                   row["re_at_stroke_max"], row["limit"], REYNOLDS_SOURCE, 0.0, kind="bound",
                    note=_stroke_max_note(row), gating=row["landing"] == CFD_CHECK_LANDING),
     ]
 
@@ -162,7 +161,7 @@ def reynolds_section(ctx) -> Section:
         landing_rows = reynolds_validity_rows(name, frame, LAMINAR_LIMIT_HOLE,
                                               bool(result.metrics["bottomed_out"]))
         rows += landing_rows
-        checks += [c for row in landing_rows for c in reynolds_checks(row, LAMINAR_LIMIT_HOLE)]
+        checks += [c for row in landing_rows for c in reynolds_checks(row)]
         tables.append(Table(f"reynolds_{name}", f"Reynolds numbers over the compression, {name}",
                             frame))
         figures.append(Figure(f"reynolds_{name}", reynolds_over_stroke(

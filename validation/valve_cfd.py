@@ -35,7 +35,7 @@ from flow2d.solver import BDF2, scaled_solution, solve_steady, solve_transient
 from flow2d.valve import (DEFAULT_CELLS_ACROSS, Ring, ValveGeometry,
                           branch_flows_m3_s, valve_case)
 from lumped.passages import (DEVELOPED_PIPE_ENERGY_FACTOR, annulus_conductance_kernel,
-                             annulus_energy_factor, annulus_flow_area_m2,
+                             annulus_energy_factor, annulus_flow_area_m2, disc_area_m2,
                              hagen_poiseuille_kernel)
 from lumped.reynolds import LAMINAR_LIMIT_HOLE
 
@@ -78,7 +78,7 @@ def ring_equivalent(diameter_m: float, count: int) -> Ring:
         raise CaseError(f"ring of holes: diameter {diameter_m!r} m and count {count!r} must be "
                         "positive")
     g_holes = 1.0 / hagen_poiseuille_kernel(d, 1.0, 1.0, n)
-    inertia_holes = DEVELOPED_PIPE_ENERGY_FACTOR / (n * math.pi * d * d / 4.0)
+    inertia_holes = DEVELOPED_PIPE_ENERGY_FACTOR / (n * disc_area_m2(d))
 
     def residual(x):
         r_mean, width = x[0] * d, math.exp(x[1]) * d

@@ -14,3 +14,25 @@ def add_oil_options(parser) -> None:
                         metavar="PA_S", help="dynamic viscosity, Pa s (default: the paper's oil)")
     parser.add_argument("--density", type=float, default=PAPER_OIL_DENSITY_kg_m3,
                         metavar="KG_M3", help="density, kg/m^3 (default: the paper's oil)")
+
+
+def group_defaults(group) -> dict:
+    """``{dest: (flag, default)}`` of the options in one argparse argument group."""
+    return {action.dest: (action.option_strings[0], action.default)
+            for action in group._group_actions}
+
+
+def options_given(args, options: dict) -> list[str]:
+    """The flags of ``options`` (:func:`group_defaults`) given on the command line with a value
+    other than their default (a list, as ``nargs`` gives it, compared as a tuple)."""
+    def plain(value):
+        return tuple(value) if isinstance(value, list) else value
+    return [flag for dest, (flag, default) in options.items()
+            if plain(getattr(args, dest)) != plain(default)]
+
+
+def not_applicable(flags: list[str], mode: str) -> str | None:
+    """"--a, --b do not apply to MODE" for the flags given, None if there are none."""
+    if not flags:
+        return None
+    return f"{', '.join(flags)} {'does' if len(flags) == 1 else 'do'} not apply to {mode}"

@@ -45,7 +45,6 @@ def run(args: argparse.Namespace) -> int:
         spool_study_figure(buffer, args.figures / "spool_rk4.png")
         integrator_comparison_figure(buffer, args.figures / "rk4_vs_lsoda.png")
         fixed_damper_family_figure(numbers["fixed_damper_family"],
-                                   buffer.annulus.fixed_chamber_diameters_m,
                                    args.figures / "fixed_damper_family.png")
     if args.json:
         sys.stdout.write(dumps(numbers) + "\n")

@@ -36,11 +36,8 @@ def run(args: argparse.Namespace) -> int:
     for name, value in fit.residuals.items():
         print(f"  {name:45s} {value:+.3f}")
     if not fit.acceptable:
-        why = [f"{name} ends on its bound" for name in fit.on_bound] + [
-            f"{name} is {value:+.3g} tolerances off" for name, value in fit.residuals.items()
-            if abs(value) > 1.0]
         print(f"hpbuffer fit: error: the fit does not reproduce the paper within its "
-              f"tolerances ({'; '.join(why)}){'; nothing written' if args.write else ''}",
+              f"tolerances ({'; '.join(fit.problems)}){'; nothing written' if args.write else ''}",
               file=sys.stderr)
         return 1
     if args.write:

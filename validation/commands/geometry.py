@@ -17,7 +17,7 @@ from flow2d.passages import PASSAGE_NAMES
 from flow2d.stl_case import DEFAULT_CELLS_ACROSS
 from flow2d.stl_profile import DEFAULT_AXISYMMETRY_TOL, InletEnd
 from lumped import DEFAULT_BUFFER_PATH
-from validation.commands import add_oil_options
+from validation.commands import add_oil_options, group_defaults, not_applicable, options_given
 from validation.outputs import (FIELD_SUFFIXES, FIGURE_SUFFIXES, SURFACE_SUFFIXES,
                                 check_output_file)
 
@@ -47,14 +47,8 @@ def register(subparsers) -> None:
                         help="buffer data file (default data/buffer.toml)")
     solve = parser.add_argument_group("with --from-stl")
     _add_slice_options(solve)
-    parser.set_defaults(func=run, passage_only=_group_defaults(export),
-                        from_stl_only=_group_defaults(solve))
-
-
-def _group_defaults(group) -> dict:
-    """``{dest: (flag, default)}`` of the options in one argument group."""
-    return {action.dest: (action.option_strings[0], action.default)
-            for action in group._group_actions}
+    parser.set_defaults(func=run, passage_only=group_defaults(export),
+                        from_stl_only=group_defaults(solve))
 
 
 def refuse_other_source_options(args: argparse.Namespace) -> None:
@@ -66,16 +60,9 @@ def refuse_other_source_options(args: argparse.Namespace) -> None:
     """
     source, others = (("--passage", args.from_stl_only) if args.passage is not None
                       else ("--from-stl", args.passage_only))
-    given = [flag for dest, (flag, default) in others.items()
-             if _as_tuple(getattr(args, dest)) != _as_tuple(default)]
-    if given:
-        verb = "does" if len(given) == 1 else "do"
-        raise CaseError(f"{', '.join(given)} {verb} not apply to {source}")
-
-
-def _as_tuple(value):
-    """A list (an ``nargs`` option as given) compared as the tuple of its default."""
-    return tuple(value) if isinstance(value, list) else value
+    message = not_applicable(options_given(args, others), source)
+    if message:
+        raise CaseError(message)
 
 
 def _add_slice_options(parser) -> None:
@@ -137,18 +124,14 @@ def _export_passage(args) -> int:
 def _check_solve_options(args) -> None:
     if args.flow_rate is None:
         raise CaseError("--from-stl needs --flow-rate M3_S")
-    for option in ("flow_rate", "scale", "viscosity", "density", "axisymmetry_tol"):
+    for option in ("flow_rate", "scale", "viscosity", "density", "axisymmetry_tol", "snap",
+                   "stair_step"):  # --snap and --stair-step may be left out (None)
         value = getattr(args, option)
-        if not (math.isfinite(value) and value > 0.0):
+        if value is not None and not (math.isfinite(value) and value > 0.0):
             raise CaseError(f"--{option.replace('_', '-')} must be a positive number, "
                             f"got {value!r}")
     if args.cells_across < 2:
         raise CaseError(f"--cells-across must be >= 2, got {args.cells_across}")
-    for option in ("snap", "stair_step"):
-        value = getattr(args, option)
-        if value is not None and not (math.isfinite(value) and value > 0.0):
-            raise CaseError(f"--{option.replace('_', '-')} must be a positive length in m, "
-                            f"got {value!r}")
     check_output_file(args.vtk, "--vtk", FIELD_SUFFIXES)
     check_output_file(args.plot, "--plot", FIGURE_SUFFIXES)
 

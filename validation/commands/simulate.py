@@ -7,6 +7,7 @@ from pathlib import Path
 
 from lumped import DEFAULT_BUFFER_PATH, METHODS, ParameterError, load_buffer, simulate
 from lumped.calibration import load_calibration
+from validation.commands import group_defaults, not_applicable, options_given
 from validation.outputs import dumps, staged_directory
 
 
@@ -18,38 +19,31 @@ def register(subparsers) -> None:
     parser.add_argument("--params", type=Path, default=DEFAULT_BUFFER_PATH, metavar="FILE")
     parser.add_argument("--calibration", type=Path, default=None, metavar="FILE",
                         help="resistance calibration file written by 'hpbuffer calibrate'")
-    parser.add_argument("--v0", type=float, default=3.0, metavar="M_S",
-                        help="touchdown speed in m/s (default 3)")
-    parser.add_argument("--mass", type=float, default=None, metavar="KG",
-                        help="vehicle mass in kg (default: the data file's)")
-    parser.add_argument("--damper", choices=("variable", "fixed"), default="variable")
+    landing = parser.add_argument_group("one landing (not with --compare-paper)")
+    landing.add_argument("--v0", type=float, default=3.0, metavar="M_S",
+                         help="touchdown speed in m/s (default 3)")
+    landing.add_argument("--mass", type=float, default=None, metavar="KG",
+                         help="vehicle mass in kg (default: the data file's)")
+    landing.add_argument("--damper", choices=("variable", "fixed"), default="variable")
     parser.add_argument("--method", choices=METHODS, default="LSODA")
     parser.add_argument("--rtol", type=float, default=1e-6, metavar="X")
-    parser.add_argument("--t-end", type=float, default=2.0, metavar="S")
-    parser.add_argument("--out", type=Path, default=None, metavar="DIR",
-                        help="write history.csv, metrics.json and the figures into DIR")
-    parser.add_argument("--json", action="store_true",
-                        help='print {"metrics": {...}} on standard output and nothing else')
+    landing.add_argument("--t-end", type=float, default=2.0, metavar="S")
+    landing.add_argument("--out", type=Path, default=None, metavar="DIR",
+                         help="write history.csv, metrics.json and the figures into DIR")
+    landing.add_argument("--json", action="store_true",
+                         help='print {"metrics": {...}} on standard output and nothing else')
     parser.add_argument("--compare-paper", action="store_true",
                         help="print the reproduction table (quantity, paper, model, deviation, "
                              "tolerance, pass)")
-    parser.set_defaults(func=run)
-
-
-LANDING_OPTIONS = {"v0": ("--v0", 3.0), "mass": ("--mass", None),
-                   "damper": ("--damper", "variable"), "t_end": ("--t-end", 2.0),
-                   "out": ("--out", None), "json": ("--json", False)}
-"""Options of one landing that --compare-paper (the paper's own landings) does not take."""
+    parser.set_defaults(func=run, landing_options=group_defaults(landing))
 
 
 def run(args: argparse.Namespace) -> int:
     if args.compare_paper:
-        given = [flag for key, (flag, default) in LANDING_OPTIONS.items()
-                 if getattr(args, key) != default]
-        if given:
-            verb = "does" if len(given) == 1 else "do"
+        message = not_applicable(options_given(args, args.landing_options), "it")
+        if message:
             raise ParameterError(f"--compare-paper runs the paper's own landings (3 and 5 m/s, "
-                                 f"both dampers); {', '.join(given)} {verb} not apply to it")
+                                 f"both dampers); {message}")
     buffer = load_buffer(args.params)
     calibration = load_calibration(args.calibration) if args.calibration else None
     if calibration is not None:
