@@ -6,7 +6,7 @@
 >>> result.metrics.stroke_max_m, result.history.columns
 
 ``import lumped`` stays cheap: the integration (scipy.integrate, pandas) is imported on the
-first use of ``simulate``, ``LandingResult`` or ``METHODS`` (a module ``__getattr__``, PEP 562).
+first use of ``simulate``, ``simulate_many``, ``LandingResult`` or ``METHODS`` (a module ``__getattr__``, PEP 562).
 """
 import importlib
 
@@ -15,17 +15,23 @@ from lumped.errors import GeometryError, IntegrationError, LumpedError, Paramete
 from lumped.parameters import DEFAULT_BUFFER_PATH, BufferParameters, load_buffer
 
 _FROM_INTEGRATION = ("METHODS", "LandingResult", "simulate")
+_FROM_BATCH = ("simulate_many",)
 
 __all__ = ["BufferParameters", "Calibration", "DEFAULT_BUFFER_PATH", "GeometryError",
            "IntegrationError", "LandingResult", "LumpedError", "METHODS", "ParameterError",
-           "load_buffer", "simulate"]
+           "load_buffer", "simulate", "simulate_many"]
 
 
 def __getattr__(name: str):
-    """``simulate``, ``LandingResult`` and ``METHODS`` from lumped.integration, on first use."""
-    if name not in _FROM_INTEGRATION:
+    """``simulate``, ``LandingResult``, ``METHODS`` (lumped.integration) and ``simulate_many``
+    (lumped.batch), on first use."""
+    if name in _FROM_INTEGRATION:
+        module = "lumped.integration"
+    elif name in _FROM_BATCH:
+        module = "lumped.batch"
+    else:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-    value = getattr(importlib.import_module("lumped.integration"), name)
+    value = getattr(importlib.import_module(module), name)
     globals()[name] = value
     return value
 
