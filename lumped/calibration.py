@@ -5,6 +5,11 @@ optional oil inertance factors (the numbers come from flow2d via validation.cali
 Only ``[passages.<name>] factor``, ``[inertial] inner_holes_quadratic_Pa_s2_m6`` and
 ``[inertance] <passage>_factor`` are read by the lumped model; every other key documents where
 the number came from (``[provenance]`` and the other keys of each table).
+
+A calibration of the physical model (``hpbuffer calibrate --model physical``) has instead
+``[discharge.<passage>]`` tables: ``reynolds`` and ``discharge_coefficient`` of a hole set, or
+``reynolds`` and ``friction_factor`` of the annulus (read, :mod:`lumped.discharge`), with
+``source`` per point and the ``[rans.<point>]`` provenance of the OpenFOAM points (not read).
 """
 from __future__ import annotations
 
@@ -13,6 +18,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from lumped.datafile import read_toml, write_text_atomic
+from lumped.discharge import PassageTable
 from lumped.errors import ParameterError
 from lumped.passages import INERTANCE_GROUPS, PASSAGES
 
@@ -29,9 +35,20 @@ class Calibration:
     factors: tuple[tuple[str, float], ...] = ()
     inner_holes_quadratic_Pa_s2_m6: float = 0.0
     inertance_factors: tuple[tuple[str, float], ...] = ()
+    discharge_tables: tuple[PassageTable, ...] = ()
 
     def factor(self, passage: str) -> float:
         return dict(self.factors).get(passage, 1.0)
+
+    def table(self, passage: str) -> PassageTable | None:
+        """The physical model's table of ``passage`` (C_d, or the annulus' friction factor)."""
+        return next((t for t in self.discharge_tables if t.passage == passage), None)
+
+    @property
+    def is_laminar(self) -> bool:
+        """Whether the calibration holds anything for the paper's laminar model."""
+        return bool(self.factors or self.inertance_factors
+                    or self.inner_holes_quadratic_Pa_s2_m6)
 
     def inertance_factor(self, passage: str) -> float | None:
         """c of ``passage`` (1 plug flow, 4/3 developed flow), None where it has none."""
@@ -53,7 +70,8 @@ def require_whole_inertance_group(passages_with_factor, key_suffix: str = "") ->
                 f"for none; missing {', '.join(missing)}")
 
 
-CALIBRATION_SECTIONS = ("provenance", "passages", "inertial", "inertance")
+CALIBRATION_SECTIONS = ("provenance", "passages", "inertial", "inertance", "discharge", "rans")
+TABLE_VALUE_KEYS = {"annulus": "friction_factor"}   # every other passage: discharge_coefficient
 CALIBRATION_HEADER = (
     "# Resistance calibration of the lumped model by flow2d (hpbuffer calibrate).\n"
     "# factor = R_eff / R_HP applied by `hpbuffer simulate --calibration FILE`;\n"
@@ -80,10 +98,10 @@ def load_calibration(path: str | Path) -> Calibration:
         raise ParameterError(f"{path}: unknown section [{unknown[0]}] in a calibration file "
                              f"(known: {', '.join(CALIBRATION_SECTIONS)}; is it a calibration "
                              "file written by 'hpbuffer calibrate'?)")
-    if not any(raw.get(section) for section in CALIBRATION_SECTIONS[1:]):
-        raise ParameterError(f"{path}: no [passages.<name>], [inertial] or [inertance] entry in "
-                             "a calibration file (is it a calibration file written by "
-                             "'hpbuffer calibrate'?)")
+    if not any(raw.get(section) for section in CALIBRATION_SECTIONS[1:5]):
+        raise ParameterError(f"{path}: no [passages.<name>], [inertial], [inertance] or "
+                             "[discharge.<name>] entry in a calibration file (is it a "
+                             "calibration file written by 'hpbuffer calibrate'?)")
     factors = []
     for name, table in raw.get("passages", {}).items():
         if name not in PASSAGES:
@@ -96,7 +114,34 @@ def load_calibration(path: str | Path) -> Calibration:
     quadratic = float(raw.get("inertial", {}).get("inner_holes_quadratic_Pa_s2_m6", 0.0))
     if not math.isfinite(quadratic) or quadratic < 0:
         raise ParameterError(f"{path}: [inertial] inner_holes_quadratic_Pa_s2_m6 must be >= 0")
-    return Calibration(tuple(factors), quadratic, inertance_factors(raw.get("inertance", {}), path))
+    return Calibration(tuple(factors), quadratic, inertance_factors(raw.get("inertance", {}), path),
+                       discharge_tables(raw.get("discharge", {}), path))
+
+
+def discharge_tables(section: dict, path: Path) -> tuple[PassageTable, ...]:
+    """The ``[discharge.<passage>]`` tables: ``reynolds`` and ``discharge_coefficient`` (or the
+    annulus' ``friction_factor``), equal-length lists of positive numbers, Re increasing
+    (the interpolant's own checks follow when a plant is built)."""
+    tables = []
+    for name, table in section.items():
+        if name not in PASSAGES:
+            raise ParameterError(f"{path}: unknown passage [discharge.{name}]; "
+                                 f"known: {', '.join(PASSAGES)}")
+        key = TABLE_VALUE_KEYS.get(name, "discharge_coefficient")
+        reynolds, values = table.get("reynolds"), table.get(key)
+        if not (_numbers(reynolds) and _numbers(values) and len(reynolds) == len(values)):
+            raise ParameterError(f"{path}: [discharge.{name}] needs 'reynolds' and '{key}', "
+                                 "lists of positive numbers of one length")
+        if any(b <= a for a, b in zip(reynolds, reynolds[1:])):
+            raise ParameterError(f"{path}: [discharge.{name}] reynolds must increase")
+        tables.append(PassageTable(name, tuple(map(float, reynolds)), tuple(map(float, values))))
+    return tuple(tables)
+
+
+def _numbers(values) -> bool:
+    return (isinstance(values, list) and bool(values) and all(
+        isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0
+        for v in values))
 
 
 def inertance_factors(table: dict, path: Path) -> tuple[tuple[str, float], ...]:
@@ -143,8 +188,9 @@ def toml_table(name: str, entries: dict) -> str:
     return f"[{name}]\n" + "".join(f"{k} = {toml_value(v)}\n" for k, v in entries.items()) + "\n"
 
 
-def render_calibration_file(provenance: dict, passages: dict[str, dict], inertial: dict,
-                            inertance: dict | None = None) -> str:
+def render_calibration_file(provenance: dict, passages: dict[str, dict], inertial: dict | None,
+                            inertance: dict | None = None, discharge: dict | None = None,
+                            rans: dict | None = None) -> str:
     """The text of a calibration file that :func:`load_calibration` reads.
 
     Parameters
@@ -157,20 +203,29 @@ def render_calibration_file(provenance: dict, passages: dict[str, dict], inertia
         ``[inertial]``, with ``inner_holes_quadratic_Pa_s2_m6``.
     inertance : dict, optional
         ``[inertance]``, its ``<passage>_factor`` entries applied (none: no table).
+    discharge, rans : dict, optional
+        The physical model's ``{passage: entries}`` tables and ``{point: entries}`` RANS
+        provenance (``[discharge.<passage>]``, ``[rans.<point>]``).
     """
     text = CALIBRATION_HEADER + toml_table("provenance", provenance)
     for passage, entries in passages.items():
         text += toml_table(f"passages.{passage}", entries)
-    text += toml_table("inertial", inertial)
+    if inertial is not None:
+        text += toml_table("inertial", inertial)
     if inertance is not None:
         text += toml_table("inertance", inertance)
+    for section, tables in (("discharge", discharge), ("rans", rans)):
+        for name, entries in (tables or {}).items():
+            text += toml_table(f"{section}.{name}", entries)
     return text
 
 
 def write_calibration_file(path: str | Path, provenance: dict, passages: dict[str, dict],
-                           inertial: dict, inertance: dict | None = None) -> Path:
+                           inertial: dict | None, inertance: dict | None = None,
+                           discharge: dict | None = None, rans: dict | None = None) -> Path:
     """Write the calibration file of :func:`render_calibration_file` atomically; returns its
     path."""
     path = Path(path)
-    write_text_atomic(path, render_calibration_file(provenance, passages, inertial, inertance))
+    write_text_atomic(path, render_calibration_file(provenance, passages, inertial, inertance,
+                                                    discharge, rans))
     return path

@@ -165,7 +165,7 @@ def physical_network(plant: Plant, x: float, v: float, xh: float, vh: float,
     r_o, r_i = bore_radius(plant, x), plant.guide_radius_m
     length = plant.annulus_l0_m + max(xh, 0.0)
     q_couette = couette_flow_rate_kernel(r_i, r_o, vh)
-    gap = GapGeometry(r_i, r_o, length, vh)
+    gap = GapGeometry(r_i, r_o, length, vh, plant.annulus_friction_correction)
     state = (x, v, xh, vh)
     if plant.oil_chambers is None:
         flows = _orifice_split(plant, plant.area_m2 * v, gap, q_couette, state)

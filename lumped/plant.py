@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 
 from lumped.calibration import Calibration, require_whole_inertance_group
 from lumped.chambers import OilChambers
+from lumped.discharge import friction_correction, hole_correction
 from lumped.errors import GeometryError, ParameterError
 from lumped.gas_spring import RealGasCharge, real_gas_charge
 from lumped.oil import ATMOSPHERIC_PRESSURE_Pa
@@ -103,6 +104,7 @@ class Plant:
     inertance_spool_holes_kg_m4: float = 0.0
     annulus_inertance_factor: float = 0.0
     orifice: OrificePassages | None = None
+    annulus_friction_correction: object = None   # lumped.discharge.friction_correction
     real_gas: RealGasCharge | None = None
     oil_chambers: OilChambers | None = None
     split_memory: SplitMemory = field(default_factory=SplitMemory, compare=False, repr=False)
@@ -239,19 +241,26 @@ def _physical_options(buffer: BufferParameters, calibration: Calibration) -> dic
     ParameterError
         A calibration with a physical option: its factors scale the laminar laws of rigid oil.
     """
+    if calibration.discharge_tables and buffer.passages.law != "orifice":
+        raise ParameterError(f"{buffer.path}: a calibration's [discharge.<passage>] tables "
+                             "calibrate the orifice law; they need [passages] law = 'orifice'")
     if buffer.is_paper_model:
         return {}
-    if calibration != Calibration():
+    if calibration.is_laminar:
         raise ParameterError(f"{buffer.path}: a calibration's factors and inertances belong to "
                              "the paper's laminar model of rigid oil; [passages] law, [oil] "
-                             "bulk_modulus_Pa and [gas] model = 'real' take none")
+                             "bulk_modulus_Pa and [gas] model = 'real' take none (the physical "
+                             "model's calibration: hpbuffer calibrate --model physical)")
     options = {}
     if buffer.passages.law == "orifice":
         length = buffer.inner_holes.length_m
         options["orifice"] = OrificePassages(
-            _hole_set(buffer.inner_holes),
-            HoleSet(buffer.flow_hole.diameter_m, length, buffer.flow_hole.count),
-            _hole_set(buffer.spool_holes), _hole_set(buffer.one_way_valve))
+            *(_hole_set(getattr(buffer, name), calibration, name,
+                        length if name == "flow_hole" else None)
+              for name in ("inner_holes", "flow_hole", "spool_holes", "one_way_valve")))
+        table = calibration.table("annulus")
+        options["annulus_friction_correction"] = (None if table is None
+                                                  else friction_correction(table))
     gas = buffer.gas
     volume = buffer.cylinders.effective_area_m2 * gas.column_length_m
     if gas.model == "real":
@@ -267,8 +276,14 @@ def _physical_options(buffer: BufferParameters, calibration: Calibration) -> dic
     return options
 
 
-def _hole_set(holes) -> HoleSet:
-    return HoleSet(holes.diameter_m, holes.length_m, holes.count)
+def _hole_set(holes, calibration: Calibration, name: str,
+              length_m: float | None = None) -> HoleSet:
+    """The hole set of the data file's section ``name`` (``holes``; the flow hole takes l_5,
+    ``length_m``), with the C_d correction of the calibration's table of it, if any."""
+    length = holes.length_m if length_m is None else length_m
+    table = calibration.table(name)
+    correction = None if table is None else hole_correction(table, length / holes.diameter_m)
+    return HoleSet(holes.diameter_m, length, holes.count, correction)
 
 
 def inner_inertance(buffer: BufferParameters, calibration: Calibration) -> float:

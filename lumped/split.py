@@ -39,10 +39,12 @@ class SplitError(IntegrationError):
 
 @dataclass(frozen=True)
 class HoleSet:
-    """``count`` identical round holes in parallel (m)."""
+    """``count`` identical round holes in parallel (m), with an optional C_d correction of a
+    calibration (:func:`lumped.discharge.hole_correction`; None: the orifice law itself)."""
     diameter_m: float
     length_m: float
     count: int
+    correction: object = None
 
 
 class GapGeometry(NamedTuple):
@@ -52,18 +54,20 @@ class GapGeometry(NamedTuple):
     outer_radius_m: float
     length_m: float
     wall_speed_m_s: float
+    friction_correction: object = None   # lumped.discharge.friction_correction, or None
 
 
 def hole_set_drop(holes: HoleSet, q: float, rho: float, mu: float) -> tuple[float, float]:
     """(dP in Pa, d(dP)/dQ in Pa s m^-3) of a hole set carrying the total flow ``q`` (m^3/s)."""
     drop, slope = orifice_pressure_drop_kernel(q / holes.count, holes.diameter_m,
-                                               holes.length_m, rho, mu)
+                                               holes.length_m, rho, mu, holes.correction)
     return drop, slope / holes.count
 
 
 def hole_set_flow(holes: HoleSet, dp: float, rho: float, mu: float) -> tuple[float, float]:
     """(Q in m^3/s, dQ/d(dP) in m^3 s^-1 Pa^-1) of a hole set at the drop ``dp`` (Pa)."""
-    q, slope = orifice_flow_rate_kernel(dp, holes.diameter_m, holes.length_m, rho, mu)
+    q, slope = orifice_flow_rate_kernel(dp, holes.diameter_m, holes.length_m, rho, mu,
+                                        holes.correction)
     return holes.count * q, holes.count * slope
 
 
@@ -71,13 +75,15 @@ def gap_drop(gap: GapGeometry, q: float, rho: float, mu: float) -> tuple[float, 
     """(dP in Pa, d(dP)/dQ, its friction part in Pa) of the annulus carrying ``q`` (m^3/s,
     with its dragged flow)."""
     return annulus_pressure_drop_parts_kernel(q, gap.inner_radius_m, gap.outer_radius_m,
-                                              gap.length_m, rho, mu, gap.wall_speed_m_s)
+                                              gap.length_m, rho, mu, gap.wall_speed_m_s,
+                                              gap.friction_correction)
 
 
 def gap_friction_drop(gap: GapGeometry, q: float, rho: float, mu: float) -> float:
     """The friction part of :func:`gap_drop` in Pa (the drop along the gap's walls)."""
     return annulus_friction_drop_kernel(q, gap.inner_radius_m, gap.outer_radius_m,
-                                        gap.length_m, rho, mu, gap.wall_speed_m_s)[0]
+                                        gap.length_m, rho, mu, gap.wall_speed_m_s,
+                                        gap.friction_correction)[0]
 
 
 def monotone_root(residual, lo: float, hi: float, guess: float, scale: float | None,
@@ -271,11 +277,14 @@ def gap_flow(gap: GapGeometry, dp: float, couette_m3_s: float, conductance_m3_s_
     Bracket: Churchill's friction is never below the laminar annulus' (conductance G, m^3/s/Pa)
     and the minor losses take the sign of q, so for dp > 0 the drop is >= dp at
     max(0, Q_U) + G dp and <= 0 at min(0, Q_U) (mirrored for dp < 0). Started from the laminar
-    annulus, G dp + Q_U.
+    annulus, G dp + Q_U. A calibration's friction multiplier F widens G to G / min F.
     """
     def residual(q):
         drop, slope, _ = gap_drop(gap, q, rho, mu)
         return drop - dp, slope
+
+    if gap.friction_correction is not None:
+        conductance_m3_s_Pa /= math.exp(gap.friction_correction.bounds()[0])
 
     lo = min(0.0, couette_m3_s) + conductance_m3_s_Pa * min(dp, 0.0)
     hi = max(0.0, couette_m3_s) + conductance_m3_s_Pa * max(dp, 0.0)
