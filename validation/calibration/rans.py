@@ -32,9 +32,10 @@ POINT_REFINE = 1
 MESH_STUDY_REFINES = (0, 1, 2)
 # What the calibration of the 3 m/s landing needs: each hole at 2-3 Re above the laminar reach,
 # spanning the landing's range (inner holes up to 3.4e4, flow hole 1.9e4, spool holes 2e3 in
-# compression; the one-way valve only on rebound, up to 4.8e3).
+# compression; the one-way valve only on rebound, up to 4.8e3: at 5e3 its steady solve
+# oscillated by 1e-4 in R past 4,600 iterations, so its points stop at 3e3).
 STUDY_POINTS = {"inner_holes": (3.0e3, 1.0e4, 3.0e4), "flow_hole": (3.0e3, 1.0e4, 2.0e4),
-                "spool_holes": (2.0e3, 4.0e3), "one_way_valve": (3.0e3, 5.0e3)}
+                "spool_holes": (2.0e3, 4.0e3), "one_way_valve": (2.0e3, 3.0e3)}
 MESH_STUDY_POINT = ("inner_holes", 3.0e4)
 RERUN_RELATIVE_TOLERANCE = 2e-3
 """How closely a re-run of a stored point must give its stored C_d: the runs stop once R has

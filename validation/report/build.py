@@ -32,7 +32,8 @@ from validation.checks import (calibration as calibration_checks, cfd54 as cfd54
                                consistency as consistency_checks, passages as passages_checks,
                                regression as regression_checks,
                                reproduction as reproduction_checks, reynolds as reynolds_checks,
-                               solver as solver_checks, valve as valve_checks)
+                               solver as solver_checks, stroke as stroke_checks,
+                               valve as valve_checks)
 from validation.checks.record import Check
 from validation.io import regression_store
 from validation.io.outputs import staged_directory, to_jsonable
@@ -41,7 +42,7 @@ from validation.report.context import ReportContext
 from validation.report.html import render
 from validation.report.model import Outcome, Report, Section, StageTiming
 from validation.report.sections import (assumptions, buffer, cfd54, consistency, passages,
-                                        regression, reproduction, reynolds, solver)
+                                        regression, reproduction, reynolds, solver, stroke)
 from validation.resolution import Resolution
 from validation.studies import cfd54 as cfd54_study
 from validation.studies import consistency as consistency_study
@@ -49,6 +50,7 @@ from validation.studies import passages as passages_study
 from validation.studies import reproduction as reproduction_study
 from validation.studies import reynolds as reynolds_study
 from validation.studies import solver_verification
+from validation.studies import stroke as stroke_study
 
 NO_CALIBRATION_LABEL = ("none given: the landings are Hagen-Poiseuille; section cfd54 uses "
                         "data/calibration.toml")
@@ -112,6 +114,11 @@ def _cfd54_checks(result) -> tuple[Check, ...]:
             + calibration_checks.checks(result.calibration_rows))
 
 
+def _stroke(ctx: ReportContext):
+    """ΔP along the physical model's 3 m/s compression (its own data file, not ctx.buffer)."""
+    return stroke_study.run()
+
+
 def _reynolds(ctx: ReportContext):
     return reynolds_study.run(ctx.landings, ctx.resolution.reynolds_landings)
 
@@ -135,6 +142,7 @@ STAGES = (
     Stage("solver", solver.section, _solver, solver_checks.checks),
     Stage("passages", passages.section, _passages, passages_checks.checks),
     Stage("cfd54", cfd54.section, _cfd54, _cfd54_checks),
+    Stage("stroke", stroke.section, _stroke, stroke_checks.checks),
     Stage("reynolds", reynolds.section, _reynolds, reynolds_checks.checks),
     Stage("regression", regression.section, _regression, regression_checks.checks,
           ("passages",)),

@@ -26,7 +26,10 @@ def section(ctx, outcomes) -> Section:
                                      ctx.figure_dir / "fig10_pressure.png"),
                       f"Pressure of each passage carrying flow at maximum compression, t = "
                       f"{r.time_s:.4f} s (quasi-steady, absolute, MPa), cf. the paper's "
-                      "Fig. 10"),)
+                      "Fig. 10: the hydrostatic consistency check (at maximum compression the "
+                      "flows vanish, so CFD and lumped model both give the gas pressure plus "
+                      "the oil's deceleration; the fields where the flow is substantial are in "
+                      "section stroke)"),)
     if r.transient_curves is not None:
         figures += (Figure("transient_dp", transient_plot(r.transient_curves, r.time_s,
                                                           ctx.figure_dir / "transient_dp.png"),
