@@ -188,6 +188,14 @@ def toml_table(name: str, entries: dict) -> str:
     return f"[{name}]\n" + "".join(f"{k} = {toml_value(v)}\n" for k, v in entries.items()) + "\n"
 
 
+PHYSICAL_CALIBRATION_HEADER = (
+    "# Calibration of the physical model by regime (hpbuffer calibrate --model physical).\n"
+    "# [discharge.<passage>]: C_d (the annulus: its friction multiplier) against the hole Re,\n"
+    "# applied by `hpbuffer simulate --calibration FILE` (lumped.discharge); source per point:\n"
+    "# flow2d, openfoam (stored runs, [rans.<point>] their provenance) or correlation.\n"
+    "# docs/validation.md, 'Calibration of the physical model by regime', explains every entry.\n\n")
+
+
 def render_calibration_file(provenance: dict, passages: dict[str, dict], inertial: dict | None,
                             inertance: dict | None = None, discharge: dict | None = None,
                             rans: dict | None = None) -> str:
@@ -207,7 +215,8 @@ def render_calibration_file(provenance: dict, passages: dict[str, dict], inertia
         The physical model's ``{passage: entries}`` tables and ``{point: entries}`` RANS
         provenance (``[discharge.<passage>]``, ``[rans.<point>]``).
     """
-    text = CALIBRATION_HEADER + toml_table("provenance", provenance)
+    header = PHYSICAL_CALIBRATION_HEADER if discharge else CALIBRATION_HEADER
+    text = header + toml_table("provenance", provenance)
     for passage, entries in passages.items():
         text += toml_table(f"passages.{passage}", entries)
     if inertial is not None:

@@ -114,12 +114,13 @@ def hole_calibration(buffer, passage: str, study: RansStudy | None, quick: bool 
 
 
 def matching_rans_points(buffer, passage: str, study: RansStudy | None) -> tuple:
-    """The stored RANS points of ``passage`` run on this buffer's hole (d and L equal)."""
+    """The stored OpenFOAM points of ``passage`` run on this buffer's hole (d and L equal) whose R
+    settled (an unconverged run stays in the study file, out of the table)."""
     if study is None:
         return ()
     d, length = hole_of(buffer, passage)
-    return tuple(p for p in study.for_passage(passage)
-                 if math.isclose(p.diameter_m, d, rel_tol=GEOMETRY_RTOL)
+    return tuple(p for p in study.for_passage(passage) if p.converged
+                 and math.isclose(p.diameter_m, d, rel_tol=GEOMETRY_RTOL)
                  and math.isclose(p.length_m, length, rel_tol=GEOMETRY_RTOL))
 
 
@@ -231,7 +232,7 @@ def write_physical_calibration(path: str | Path, loop: PhysicalLoop, buffer,
         "model": "physical",
         "laminar_solver": ("flow2d steady laminar finite volume (MAC, Newton), continuation in "
                            f"Re, up to Re {MAX_CFD_REYNOLDS:g} (holes) and "
-                           f"{ANNULUS_MAX_CFD_REYNOLDS:g} (annulus); refine levels "
+                           f"{max(ANNULUS_LAMINAR_REYNOLDS):g} (annulus, whole flow); refine levels "
                            f"{QUICK_FINE_REFINE if loop.quick else FINE_REFINE} (table) and "
                            f"{QUICK_COARSE_REFINE if loop.quick else COARSE_REFINE} "
                            "(coarse_values)"),

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import json
 import math
+import subprocess
 import tempfile
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -20,8 +21,12 @@ from pathlib import Path
 from flow2d.cases.buffer import passage_geometry
 from flow2d.openfoam import (MeshFamily, Turbulence, find_openfoam, flow_rate_for_hole_reynolds,
                              orifice_wedge_case, run_case, write_case)
-from flow2d.openfoam.case import (DEFAULT_RESISTANCE_TOLERANCE, DEFAULT_WEDGE_ANGLE_deg,
+from flow2d.openfoam import read_result
+from flow2d.openfoam.case import (DEFAULT_MAX_ITERATIONS, DEFAULT_RESISTANCE_TOLERANCE,
+                                  DEFAULT_WEDGE_ANGLE_deg,
                                   INLET_MIXING_LENGTH_PER_DIAMETER, INLET_TURBULENCE_INTENSITY)
+from flow2d.openfoam.reader import RUN_FILE
+from flow2d.openfoam.runner import DEFAULT_TIMEOUT_s, run_application, run_steady
 from lumped.datafile import write_text_atomic
 from lumped.errors import ParameterError
 
@@ -30,6 +35,11 @@ RANS_PASSAGES = ("inner_holes", "flow_hole", "spool_holes", "one_way_valve")
 POINT_REFINE = 1
 """Mesh level of the stored points (wall-resolved family, 4,656 cells at L/a = 2 and level 1)."""
 MESH_STUDY_REFINES = (0, 1, 2)
+STEADY_ONLY_ITERATIONS = 4000
+"""The finest level of the mesh study is run steady only, capped at this many iterations: there R
+kept oscillating by about 5e-4 (relative) past 2,900 iterations, and the time-averaged fallback
+(pimpleFoam, Courant 0.5 on 1e-5 m cells at 240 m/s) would take about 2e5 steps. Its record
+says so: converged false, resistance_change the range over the last 10 % of the iterations."""
 # What the calibration of the 3 m/s landing needs: each hole at 2-3 Re above the laminar reach,
 # spanning the landing's range (inner holes up to 3.4e4, flow hole 1.9e4, spool holes 2e3 in
 # compression; the one-way valve only on rebound, up to 4.8e3: at 5e3 its steady solve
@@ -37,6 +47,17 @@ MESH_STUDY_REFINES = (0, 1, 2)
 STUDY_POINTS = {"inner_holes": (3.0e3, 1.0e4, 3.0e4), "flow_hole": (3.0e3, 1.0e4, 2.0e4),
                 "spool_holes": (2.0e3, 4.0e3), "one_way_valve": (2.0e3, 3.0e3)}
 MESH_STUDY_POINT = ("inner_holes", 3.0e4)
+LAMINAR_POINTS = {"inner_holes": (1.0e3,), "flow_hole": (1.0e3, 2.0e3),
+                  "spool_holes": (6.0e2, 1.1e3)}
+"""Laminar OpenFOAM points (simpleFoam without a turbulence model, pimpleFoam time-averaged where
+the steady solve oscillates) between flow2d's laminar reach (its steady Newton solve stalls
+above Re ~300 in these long holes) and the turbulent points: the landing's spool holes run at Re
+300-1100 over most of the compression, the flow hole passes 1000-2000 near its end."""
+LAMINAR_REFINE = 1
+"""Mesh level of the laminar points (flow2d's meridional mesh family: the matched one)."""
+LAMINAR_MAX_ITERATIONS = 6000
+"""The laminar points run steady only, capped: a jet that does not settle is recorded as not
+converged (and left out of the tables) rather than time-averaged for hours."""
 RERUN_RELATIVE_TOLERANCE = 2e-3
 """How closely a re-run of a stored point must give its stored C_d: the runs stop once R has
 settled to 1e-4 over the last 10 % of the iterations, at an iteration that depends on the wall
@@ -69,6 +90,8 @@ class RansPoint:
     converged : bool
     method : str
         simpleFoam or pimpleFoam-time-average.
+    turbulence : str
+        kOmegaSST (wall-resolved mesh family) or laminar (flow2d's mesh family).
     residuals : dict
         Each field's initial (normalised) residual at its last solve.
     openfoam_version : str
@@ -91,6 +114,7 @@ class RansPoint:
     resistance_change: float
     converged: bool
     method: str
+    turbulence: str = Turbulence.K_OMEGA_SST.value
     residuals: dict = field(default_factory=dict)
     openfoam_version: str = ""
     wall_time_s: float = math.nan
@@ -98,8 +122,10 @@ class RansPoint:
 
     @property
     def key(self) -> str:
-        """``<passage>_re_<Re>_r<refine>``, a TOML-safe name of the point."""
-        return f"{self.passage}_re_{self.reynolds:.0f}_r{self.refine}"
+        """``<passage>_re_<Re>_r<refine>`` (``_laminar`` appended for a laminar run), a
+        TOML-safe name of the point."""
+        suffix = "_laminar" if self.turbulence == Turbulence.LAMINAR.value else ""
+        return f"{self.passage}_re_{self.reynolds:.0f}_r{self.refine}{suffix}"
 
     def as_dict(self) -> dict:
         out = asdict(self)
@@ -108,8 +134,15 @@ class RansPoint:
         return out
 
 
-def case_settings() -> dict:
+def case_settings(turbulence: Turbulence = Turbulence.K_OMEGA_SST) -> dict:
     """The settings shared by every stored run (what a reader needs to redo one)."""
+    if turbulence is Turbulence.LAMINAR:
+        return {"solver": "simpleFoam (SIMPLEC), laminar; pimpleFoam time average if the "
+                          "steady solve oscillates",
+                "mesh_family": MeshFamily.FLOW2D.value, "wedge_angle_deg": DEFAULT_WEDGE_ANGLE_deg,
+                "inlet_profile": "developed",
+                "chambers": "radius and length 10 hole radii (flow2d.cases.orifice_case)",
+                "resistance_tolerance": DEFAULT_RESISTANCE_TOLERANCE}
     return {"solver": "simpleFoam (SIMPLEC), k-omega SST, nutUSpaldingWallFunction",
             "mesh_family": MeshFamily.WALL_RESOLVED.value,
             "wedge_angle_deg": DEFAULT_WEDGE_ANGLE_deg, "inlet_profile": "developed",
@@ -129,28 +162,49 @@ def hole_of(buffer, passage: str) -> tuple[float, float]:
 
 
 def run_point(buffer, passage: str, reynolds: float, refine: int = POINT_REFINE,
-              folder: str | Path | None = None, install=None) -> RansPoint:
-    """Write, run and read one RANS point of ``passage`` at the hole Reynolds number ``reynolds``
-    (in ``folder``, default a temporary folder removed afterwards); needs OpenFOAM
-    (``flow2d.openfoam.OpenFOAMError`` naming the install command otherwise)."""
+              folder: str | Path | None = None, install=None,
+              turbulence: Turbulence = Turbulence.K_OMEGA_SST,
+              steady_only_iterations: int | None = None) -> RansPoint:
+    """Write, run and read one OpenFOAM point of ``passage`` at the hole Reynolds number
+    ``reynolds`` (k-omega SST on the wall-resolved mesh, or laminar on flow2d's mesh family; in
+    ``folder``, default a temporary folder removed afterwards); needs OpenFOAM
+    (``flow2d.openfoam.OpenFOAMError`` naming the install command otherwise).
+    ``steady_only_iterations``: simpleFoam alone, at most that many iterations, no time-averaged
+    fallback (the record's ``converged`` tells whether R settled)."""
     install = install or find_openfoam()
     d, length = hole_of(buffer, passage)
     mu, rho = buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3
     case = orifice_wedge_case(d / 2.0, length, flow_rate_for_hole_reynolds(reynolds, d / 2.0, mu,
                                                                            rho),
                               viscosity_Pa_s=mu, density_kg_m3=rho, refine=refine,
-                              turbulence=Turbulence.K_OMEGA_SST,
-                              mesh_family=MeshFamily.WALL_RESOLVED)
+                              turbulence=turbulence,
+                              mesh_family=(MeshFamily.FLOW2D if turbulence is Turbulence.LAMINAR
+                                           else MeshFamily.WALL_RESOLVED),
+                              max_iterations=steady_only_iterations or DEFAULT_MAX_ITERATIONS)
     with tempfile.TemporaryDirectory(prefix="hpbuffer-rans-") as scratch:
         target = Path(folder) if folder is not None else Path(scratch) / "case"
-        result = run_case(write_case(case, target), install=install)
+        write_case(case, target)
+        result = (run_case(target, install=install) if steady_only_iterations is None
+                  else _run_steady_only(case, target, install))
     return RansPoint(passage, float(reynolds), d, length, refine, result.cells,
                      result.discharge_coefficient, result.dp_Pa, result.flow_rate_m3_s,
                      tuple(result.y_plus.get("hole_wall", (math.nan,) * 3)),
                      tuple(result.y_plus.get("wall", (math.nan,) * 3)), result.iterations,
                      result.resistance_change, bool(result.converged), result.method.value,
-                     dict(result.initial_residuals), install.version, result.wall_time_s,
-                     case_settings())
+                     turbulence.value, dict(result.initial_residuals), install.version,
+                     result.wall_time_s, case_settings(turbulence))
+
+
+def _run_steady_only(case, folder: Path, install):
+    """blockMesh, checkMesh and simpleFoam (up to the case's max_iterations), read back."""
+    folder = Path(folder).resolve()
+    wall = sum(run_application(install, folder, app, DEFAULT_TIMEOUT_s)
+               for app in ("blockMesh", "checkMesh"))
+    wall += run_steady(install, case, folder, DEFAULT_TIMEOUT_s)
+    (folder / RUN_FILE).write_text(json.dumps({"method": "simpleFoam", "wall_time_s": wall,
+                                               "openfoam_version": install.version}),
+                                   encoding="utf-8")
+    return read_result(folder)
 
 
 @dataclass(frozen=True)
@@ -223,8 +277,6 @@ def _internal_scalars(path: Path) -> list[float]:
 def pressure_field(case_dir: str | Path, density_kg_m3: float, install=None) -> dict:
     """(z, r, p) of a run case's last time: cell centres in m (OpenFOAM's x is the axis) and the
     pressure in Pa relative to the outlet (``postProcess -func writeCellCentres``)."""
-    import subprocess
-
     install = install or find_openfoam()
     case_dir = Path(case_dir)
     times = [p for p in case_dir.iterdir() if p.is_dir() and _is_time(p.name) and p.name != "0"]

@@ -33,8 +33,11 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 import lumped
-from flow2d.cases.buffer import MAX_CFD_REYNOLDS, passage_geometry, solve_passage
+from flow2d.cases.buffer import (MAX_CFD_REYNOLDS, flow_for_reynolds, passage_geometry,
+                                 solve_passage)
 from lumped.calibration import load_calibration
 from lumped.datafile import DATA_DIR, read_toml
 from lumped.discharge import PassageTable, hole_correction
@@ -212,8 +215,6 @@ RANS_FIELD = DATA_DIR / "rans_field_inner_holes.npz"   # validation.calibration.
 
 def pictures(buffer, landing) -> tuple[tuple[Picture, ...], tuple[str, ...]]:
     """The laminar-limit and force-peak pressure fields (module docstring), and what is missing."""
-    import numpy as np
-
     mu, rho = buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3
     history = landing.history
     compression = history[history["time_s"] <= landing.metrics.t_stroke_max_s]
@@ -223,8 +224,8 @@ def pictures(buffer, landing) -> tuple[tuple[Picture, ...], tuple[str, ...]]:
     if len(above):
         row = above.iloc[0]
         geometry = passage_geometry(buffer, LAMINAR_PICTURE_PASSAGE)
-        q = abs(float(row[f"q_{LAMINAR_PICTURE_PASSAGE}_m3_s"]))
-        flow = solve_passage(geometry, q, mu, rho, refine=FLOW2D_REFINE)
+        q = flow_for_reynolds(geometry, MAX_CFD_REYNOLDS, mu, rho)   # the saved row's Re is
+        flow = solve_passage(geometry, q, mu, rho, refine=FLOW2D_REFINE)   # just above it
         shown.append(Picture(
             f"{LAMINAR_PICTURE_PASSAGE} (one of {geometry.count}) at flow2d's laminar reach, "
             f"Re = {flow.reynolds:.0f}, t = {float(row['time_s']):.5f} s (stroke "

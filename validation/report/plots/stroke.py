@@ -1,6 +1,7 @@
 """Figures of the stroke section (plotting only: every number comes in computed)."""
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -45,7 +46,7 @@ def ratio_along_stroke(frame, tolerance: float, path: Path) -> Path:
 def hole_fields(panels, path: Path) -> Path:
     """Pressure fields beside each other: ``panels`` of (title, kind, data) with kind
     ``flow2d`` (a FlowSolution) or ``openfoam`` (dict of cell centres z_m, r_m and p_Pa)."""
-    fig, axes = plt.subplots(len(panels), 1, figsize=(9.0, 2.6 * len(panels)), squeeze=False)
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9.0, 2.9 * len(panels)), squeeze=False)
     for ax, (title, kind, data) in zip(axes[:, 0], panels):
         if kind == "flow2d":
             m = data.mesh
@@ -65,7 +66,7 @@ def hole_fields(panels, path: Path) -> Path:
             cs = ax.tricontourf(triangulation, p / 1e6, levels=30, cmap="jet")
             ax.set_xlim(z.min() * 1e3, z.max() * 1e3)
         fig.colorbar(cs, ax=ax, label="p - p_outlet (MPa)")
-        ax.set_title(title, fontsize=9)
+        ax.set_title("\n".join(textwrap.wrap(title, 110)), fontsize=8)
         ax.set_ylabel("r (mm)")
     axes[-1, 0].set_xlabel("z (mm)")
     return save(fig, path)
