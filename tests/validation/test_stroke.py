@@ -1,0 +1,41 @@
+"""ΔP along the stroke (validation.studies.stroke): CFD at the lumped model's own flows against
+both lumped laws, at >= 6 instants of the physical model's 3 m/s compression."""
+import math
+
+import pytest
+
+from validation.checks.stroke import GATING_SOURCES, STROKE_TOLERANCE, checks
+from validation.studies import stroke
+
+
+@pytest.fixture(scope="module")
+def result():
+    return stroke.run()
+
+
+def test_at_least_six_instants_from_touchdown_to_maximum_compression(result):
+    assert len(result.instants_s) >= 6
+    assert result.instants_s[0] < 0.01 * result.t_stroke_max_s
+    assert result.instants_s[-1] == pytest.approx(result.t_stroke_max_s, abs=1e-6)
+    assert min(abs(t - result.t_force_max_s) for t in result.instants_s) < 1e-6
+
+
+def test_the_laminar_points_are_flow2d_at_the_instants_own_flow(result):
+    # Creeping limit: at maximum compression the inner holes run at Re ~ 2, where the orifice
+    # law is the Sampson + Poiseuille creeping law (Dagan et al. 1982, ~1 %) and flow2d agrees.
+    low = [p for p in result.points if p.source == "flow2d" and p.reynolds < 1.0]
+    assert low
+    for p in low:
+        assert p.ratio_physical == pytest.approx(1.0, abs=0.02)
+
+
+def test_the_checks_gate_the_orifice_law_and_show_the_laminar_law(result):
+    made = checks(result)
+    physical = [c for c in made if c.name.startswith("stroke_dp_physical_")]
+    laminar = [c for c in made if c.name.startswith("stroke_dp_laminar_")]
+    assert len(physical) == len(laminar) >= 6
+    assert not any(c.gating for c in laminar)
+    for point in result.points:
+        if point.source in GATING_SOURCES:
+            assert math.isfinite(point.dp_cfd_Pa)
+    assert all(c.tolerance == STROKE_TOLERANCE for c in physical)
