@@ -34,13 +34,13 @@ def main(argv=None) -> int:
     parser.add_argument("--fresh", action="store_true",
                         help="run every point again (default: keep the points already stored)")
     parser.add_argument("--keep-turbulent", action="store_true",
-                        help="keep the stored k-omega SST points, run the laminar ones")
+                        help="keep the stored points, run the laminar ones not yet stored")
     args = parser.parse_args(argv)
     buffer = lumped.load_buffer(args.params)
     install = find_openfoam()
-    if args.keep_turbulent:
+    if args.keep_turbulent:   # the stored points kept; laminar points already there not rerun
         stored = rans.load_study(Path(args.out_dir) / rans.STUDY_FILE)
-        points = [p for p in stored.points if p.turbulence != "laminar"]
+        points = list(stored.points)
         mesh_study = list(stored.mesh_study)
     else:
         points, mesh_study = run_turbulent(args, buffer, install)
@@ -48,6 +48,9 @@ def main(argv=None) -> int:
         if args.only and passage not in args.only:
             continue
         for reynolds in reynolds_list:
+            if any(p.passage == passage and p.reynolds == reynolds and p.turbulence == "laminar"
+                   for p in points):
+                continue
             point = rans.run_point(buffer, passage, reynolds, rans.LAMINAR_REFINE,
                                    install=install, turbulence=Turbulence.LAMINAR,
                                    steady_only_iterations=rans.LAMINAR_MAX_ITERATIONS)

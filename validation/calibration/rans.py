@@ -37,9 +37,9 @@ POINT_REFINE = 1
 MESH_STUDY_REFINES = (0, 1, 2)
 STEADY_ONLY_ITERATIONS = 4000
 """The finest level of the mesh study is run steady only, capped at this many iterations: there R
-kept oscillating by about 5e-4 (relative) past 2,900 iterations, and the time-averaged fallback
-(pimpleFoam, Courant 0.5 on 1e-5 m cells at 240 m/s) would take about 2e5 steps. Its record
-says so: converged false, resistance_change the range over the last 10 % of the iterations."""
+kept oscillating (its range over the last 10 % of 4,000 iterations 1.1e-3, relative), and the
+time-averaged fallback (pimpleFoam, Courant 0.5 on 1e-5 m cells at 240 m/s) would take about
+2e5 steps. Its record says so: converged false, resistance_change that range."""
 # What the calibration of the 3 m/s landing needs: each hole at 2-3 Re above the laminar reach,
 # spanning the landing's range (inner holes up to 3.4e4, flow hole 1.9e4, spool holes 2e3 in
 # compression; the one-way valve only on rebound, up to 4.8e3: at 5e3 its steady solve
@@ -47,7 +47,7 @@ says so: converged false, resistance_change the range over the last 10 % of the 
 STUDY_POINTS = {"inner_holes": (3.0e3, 1.0e4, 3.0e4), "flow_hole": (3.0e3, 1.0e4, 2.0e4),
                 "spool_holes": (2.0e3, 4.0e3), "one_way_valve": (2.0e3, 3.0e3)}
 MESH_STUDY_POINT = ("inner_holes", 3.0e4)
-LAMINAR_POINTS = {"inner_holes": (1.0e3,), "flow_hole": (1.0e3, 2.0e3),
+LAMINAR_POINTS = {"inner_holes": (1.0e3,), "flow_hole": (1.0e3,),
                   "spool_holes": (6.0e2, 1.1e3)}
 """Laminar OpenFOAM points (simpleFoam without a turbulence model, pimpleFoam time-averaged where
 the steady solve oscillates) between flow2d's laminar reach (its steady Newton solve stalls
