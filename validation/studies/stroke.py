@@ -238,7 +238,9 @@ def pictures(buffer, landing) -> tuple[tuple[Picture, ...], tuple[str, ...]]:
             f"inner_holes (one of {buffer.inner_holes.count}) at the force peak, t = "
             f"{float(row['time_s']):.5f} s, where the landing's Re is "
             f"{float(row['re_inner_holes']):.3g}: stored OpenFOAM k-omega SST field at Re "
-            f"{float(data['reynolds']):.3g}", "openfoam", data))
+            f"{float(data['reynolds']):.3g}; at the vena contracta p falls "
+            f"{-float(np.min(data['p_Pa'])) / 1e6:.1f} MPa below the outlet (single-phase "
+            "incompressible: the cavitation this implies is not modelled)", "openfoam", data))
     else:
         missing.append(f"{RANS_FIELD.name} is missing: run benchmarks/rans_buffer_study.py")
     return tuple(shown), tuple(missing)
