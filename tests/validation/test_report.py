@@ -27,8 +27,8 @@ from validation.report.build import Stage
 from validation.report.sections import buffer
 
 ROOT = Path(__file__).resolve().parents[2]
-SECTIONS = ("buffer", "reproduction", "consistency", "solver", "passages", "cfd54", "reynolds",
-            "regression", "assumptions")
+SECTIONS = ("buffer", "reproduction", "consistency", "solver", "passages", "cfd54", "stroke",
+            "reynolds", "regression", "assumptions")
 SUMMARY_KEYS = {"name", "quantity", "value", "reference", "reference_source", "tolerance",
                 "passed"}
 # One check (or name prefix) of each kind the report must carry: the paper's numbers, the
@@ -45,6 +45,7 @@ REQUIRED_CHECKS = (
     "passage_one_way_valve.resistance", "passage_annulus.resistance",
     "reynolds_variable_3ms_inner_holes", "reynolds_variable_3ms_annulus",
     "reynolds_at_stroke_max_variable_3ms_inner_holes",
+    "stroke_dp_physical_inner_holes_t13.880ms", "stroke_dp_laminar_inner_holes_t13.880ms",
     "regression.lumped_landings.variable_3ms.stroke_max_m",
     "independent.variable_3ms.stroke_max_m",
 )
