@@ -70,7 +70,8 @@ def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = Non
              damper: str = "variable", t_end: float = 2.0, method: str = "LSODA",
              rtol: float | None = None, fixed_diameter_m: float | None = None,
              calibration: Calibration | None = None, max_step: float = 0.01,
-             locate_peaks: bool = True) -> LandingResult:
+             locate_peaks: bool = True,
+             overrides: dict[tuple[str, str], float] | None = None) -> LandingResult:
     """Simulate one landing from touchdown.
 
     Parameters
@@ -101,6 +102,11 @@ def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = Non
     locate_peaks : bool
         Locate the peaks of lumped.events.PEAK_COLUMNS between the adaptive solver's steps
         (False: the steps alone, to measure what locating them changes).
+    overrides : dict, optional
+        ``{(section, key): value}`` of the parameter file replaced for this landing alone
+        (:meth:`lumped.parameters.BufferParameters.with_values`, validated again), e.g.
+        ``{("oil", "viscosity_Pa_s"): 0.02}``: a case column of
+        :func:`lumped.batch.simulate_many` that varies the buffer per landing.
 
     Returns
     -------
@@ -111,6 +117,8 @@ def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = Non
         of lumped.events.PEAK_COLUMNS (:func:`lumped.events.with_peaks`);
         RK4's is its 1 ms steps.
     """
+    if overrides:
+        buffer = buffer.with_values(overrides)
     plant = build_plant(buffer, mass_kg=mass, damper=damper, fixed_diameter_m=fixed_diameter_m,
                         calibration=calibration)
     if rtol is None:

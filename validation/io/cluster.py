@@ -1,0 +1,145 @@
+"""Run batches of landings on dask.distributed: a LocalCluster on this machine, or the cluster
+of a running scheduler (``dask scheduler`` / ``dask worker``) named by its address.
+
+Each batch is one :func:`lumped.simulate_many` call on one worker; the rows come back in the
+cases' order whatever the order the batches finish in, so the table equals the in-process one
+(:func:`run_in_process`) for the same cases and batch split. A worker that dies (killed, out of
+memory) has its batch run again by Dask on another worker, up to
+``distributed.scheduler.allowed-failures`` times; past that the run stops with one
+:class:`BatchError` and no landing is silently missing. dask.distributed is imported only when a
+cluster is used, so ``hpbuffer --help`` stays cheap.
+"""
+from __future__ import annotations
+
+import logging
+import sys
+from typing import Callable, Sequence
+
+import pandas as pd
+from tqdm import tqdm
+
+from lumped.batch import simulate_many
+from lumped.errors import LumpedError, ParameterError
+from lumped.parameters import BufferParameters
+
+LOCAL = "local"
+SCHEDULER_HELP = ("where the batches run: 'local' (default) starts a LocalCluster of --jobs "
+                  "worker processes on this machine (--jobs 1: in this process, no cluster); "
+                  "tcp://HOST:PORT connects to a running `dask scheduler` and its workers")
+CONNECT_TIMEOUT_S = 10.0
+DEFAULT_BATCH_SIZE = 32
+
+
+class BatchError(LumpedError, RuntimeError):
+    """A batch of landings that could not be run: its workers died, or the cluster went away."""
+
+
+def check_scheduler(scheduler: str) -> str:
+    """``scheduler`` if it is 'local' or a tcp:// address; else ParameterError naming it."""
+    if scheduler == LOCAL:
+        return scheduler
+    host, _, port = scheduler.removeprefix("tcp://").rpartition(":")
+    if not scheduler.startswith("tcp://") or not host or not port.isdigit():
+        raise ParameterError(f"--scheduler must be 'local' or tcp://HOST:PORT, got "
+                             f"{scheduler!r}")
+    return scheduler
+
+
+def split_cases(cases: pd.DataFrame, batch_size: int) -> list[pd.DataFrame]:
+    """``cases`` in consecutive batches of ``batch_size`` rows (the last one shorter)."""
+    if batch_size < 1:
+        raise ParameterError(f"--batch-size must be at least 1, got {batch_size}")
+    return [cases.iloc[i:i + batch_size] for i in range(0, len(cases), batch_size)]
+
+
+def run_in_process(buffer: BufferParameters, batches: Sequence[pd.DataFrame],
+                   progress: bool = False,
+                   batch_function: Callable = simulate_many) -> pd.DataFrame:
+    """Every batch in this process, in order: the reference of :func:`run_on_cluster`."""
+    bar = _bar(batches, progress)
+    tables = []
+    for batch in batches:
+        tables.append(batch_function(buffer, batch))
+        bar.update(len(batch))
+    bar.close()
+    return pd.concat(tables) if tables else pd.DataFrame()
+
+
+def run_batches(buffer: BufferParameters, batches: Sequence[pd.DataFrame], scheduler: str,
+                jobs: int, progress: bool = True) -> pd.DataFrame:
+    """The batches on ``scheduler`` ('local' with ``jobs`` > 1: a LocalCluster of ``jobs``
+    processes; 'local' with ``jobs`` 1: in this process; tcp://...: that cluster); rows in the
+    order of the batches, each batch's as :func:`lumped.simulate_many` returns them."""
+    check_scheduler(scheduler)
+    if jobs < 1:
+        raise ParameterError(f"--jobs must be at least 1, got {jobs}")
+    if scheduler == LOCAL and jobs == 1:
+        return run_in_process(buffer, batches, progress)
+    return run_on_cluster(buffer, batches, scheduler, jobs, progress)
+
+
+def run_on_cluster(buffer: BufferParameters, batches: Sequence[pd.DataFrame], scheduler: str,
+                   jobs: int = 2, progress: bool = True,
+                   batch_function: Callable = simulate_many) -> pd.DataFrame:
+    """The batches on a dask.distributed cluster (see :func:`run_batches`); ``batch_function``
+    (buffer, cases) -> table runs on the workers (simulate_many unless a test swaps it)."""
+    import distributed  # heavy (tornado, the scheduler): only when a cluster runs
+    cluster = None
+    try:
+        if scheduler == LOCAL:
+            cluster = distributed.LocalCluster(n_workers=jobs, threads_per_worker=1,
+                                               processes=True, dashboard_address=None,
+                                               silence_logs=logging.ERROR)
+            address = cluster.scheduler_address
+        else:
+            address = scheduler
+        try:
+            client = distributed.Client(address, timeout=CONNECT_TIMEOUT_S)
+        except (OSError, TimeoutError) as error:
+            raise BatchError(f"--scheduler {scheduler}: cannot connect ({error})") from None
+        with client:
+            return _gather_in_order(client, buffer, batches, batch_function, progress,
+                                    distributed)
+    finally:
+        if cluster is not None:
+            cluster.close()
+
+
+def _gather_in_order(client, buffer, batches, batch_function, progress, distributed):
+    shared = client.scatter(buffer, broadcast=True, hash=False)
+    futures = [client.submit(batch_function, shared, batch, pure=False, key=f"landings-{i}")
+               for i, batch in enumerate(batches)]
+    index = {future.key: i for i, future in enumerate(futures)}
+    tables = [None] * len(batches)
+    bar = _bar(batches, progress)
+    try:
+        for future in distributed.as_completed(futures):
+            i = index[future.key]
+            tables[i] = _result(future, i, batches, distributed)
+            bar.update(len(batches[i]))
+    except BaseException:  # Ctrl-C, SIGTERM, a failed batch: drop what is still queued
+        client.cancel(futures)
+        raise
+    finally:
+        bar.close()
+    return pd.concat(tables) if tables else pd.DataFrame()
+
+
+def _result(future, i, batches, distributed) -> pd.DataFrame:
+    rows = batches[i].index
+    try:
+        table = future.result()
+    except distributed.KilledWorker as error:
+        raise BatchError(f"batch {i} (landings {rows[0]}-{rows[-1]}) killed the workers that "
+                         f"ran it ({error}); nothing was written") from None
+    except (OSError, distributed.comm.CommClosedError) as error:
+        raise BatchError(f"batch {i} (landings {rows[0]}-{rows[-1]}): the cluster went away "
+                         f"({error}); nothing was written") from None
+    if len(table) != len(rows):
+        raise BatchError(f"batch {i} returned {len(table)} rows for {len(rows)} landings")
+    return table
+
+
+def _bar(batches, progress: bool):
+    return tqdm(total=sum(len(b) for b in batches), unit="landing", disable=not progress,
+                file=sys.stderr)
