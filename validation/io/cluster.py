@@ -106,16 +106,18 @@ def run_on_cluster(buffer: BufferParameters, batches: Sequence[pd.DataFrame], sc
 
 
 def _gather_in_order(client, buffer, batches, batch_function, progress, distributed):
-    shared = client.scatter(buffer, broadcast=True, hash=False)
-    futures = [client.submit(batch_function, shared, batch, pure=False, key=f"landings-{i}")
+    # the buffer travels with each task (a few kB): scattered data would die with its worker
+    futures = [client.submit(batch_function, buffer, batch, pure=False, key=f"landings-{i}")
                for i, batch in enumerate(batches)]
     index = {future.key: i for i, future in enumerate(futures)}
     tables = [None] * len(batches)
     bar = _bar(batches, progress)
     try:
         for future in distributed.as_completed(futures):
+            if future.status != "finished":
+                raise _failure(futures, batches, distributed)
             i = index[future.key]
-            tables[i] = _result(future, i, batches, distributed)
+            tables[i] = _checked(future.result(), i, batches)
             bar.update(len(batches[i]))
     except BaseException:  # Ctrl-C, SIGTERM, a failed batch: drop what is still queued
         client.cancel(futures)
@@ -125,18 +127,35 @@ def _gather_in_order(client, buffer, batches, batch_function, progress, distribu
     return pd.concat(tables) if tables else pd.DataFrame()
 
 
-def _result(future, i, batches, distributed) -> pd.DataFrame:
+def _span(i, batches) -> str:
     rows = batches[i].index
-    try:
-        table = future.result()
-    except distributed.KilledWorker as error:
-        raise BatchError(f"batch {i} (landings {rows[0]}-{rows[-1]}) killed the workers that "
-                         f"ran it ({error}); nothing was written") from None
-    except (OSError, distributed.comm.CommClosedError) as error:
-        raise BatchError(f"batch {i} (landings {rows[0]}-{rows[-1]}): the cluster went away "
-                         f"({error}); nothing was written") from None
-    if len(table) != len(rows):
-        raise BatchError(f"batch {i} returned {len(table)} rows for {len(rows)} landings")
+    return f"batch {i} (landings {rows[0]}-{rows[-1]})"
+
+
+def _failure(futures, batches, distributed) -> BatchError:
+    """One BatchError for the first batch (in order) that failed: a task that killed its
+    workers, an error raised in it, or the cluster gone (its batches cancelled)."""
+    distributed.wait(futures, timeout=CONNECT_TIMEOUT_S, return_when="ALL_COMPLETED") \
+        if all(f.status in ("finished", "error", "cancelled") for f in futures) else None
+    failed = [(i, f) for i, f in enumerate(futures) if f.status == "error"]
+    if failed:
+        i, future = failed[0]
+        error = future.exception()
+        if isinstance(error, distributed.KilledWorker):
+            return BatchError(f"{_span(i, batches)} killed the workers that ran it ({error}); "
+                              "nothing was written")
+        return BatchError(f"{_span(i, batches)} failed: {type(error).__name__}: {error}; "
+                          "nothing was written")
+    cancelled = [i for i, f in enumerate(futures) if f.status == "cancelled"]
+    where = _span(cancelled[0], batches) if cancelled else "a batch"
+    return BatchError(f"{where} was dropped by the cluster (scheduler or workers gone); "
+                      "nothing was written")
+
+
+def _checked(table: pd.DataFrame, i: int, batches) -> pd.DataFrame:
+    if len(table) != len(batches[i]):
+        raise BatchError(f"{_span(i, batches)} returned {len(table)} rows for "
+                         f"{len(batches[i])} landings")
     return table
 
 

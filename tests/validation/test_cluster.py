@@ -1,0 +1,90 @@
+"""Batches of landings on dask.distributed: a real LocalCluster of 2 worker processes gives the
+in-process table exactly; a worker killed mid-run has its batch run again, or the run stops with
+one BatchError; never a landing silently missing."""
+import os
+import signal
+import sys
+from pathlib import Path
+
+import cloudpickle
+import dask
+import distributed
+import pandas as pd
+import pytest
+
+import lumped
+from lumped.batch import simulate_many
+from lumped.errors import ParameterError
+from validation.io.cluster import (BatchError, check_scheduler, run_in_process, run_on_cluster,
+                                   split_cases)
+
+cloudpickle.register_pickle_by_value(sys.modules[__name__])  # the workers cannot import tests/
+
+CASES = pd.DataFrame({"v0": [2.0, 3.0, 4.0, 5.0, 3.5, 2.5, 4.5, 3.2],
+                      "mass": [20000.0, 25000.0, 30000.0, 22000.0, 27000.0, 24000.0, 21000.0,
+                               33000.0]})
+
+
+@pytest.fixture(scope="module")
+def buffer():
+    return lumped.load_buffer()
+
+
+@pytest.fixture(scope="module")
+def reference(buffer):
+    return run_in_process(buffer, split_cases(CASES, 3))
+
+
+def _cluster(allowed_failures: int):
+    with dask.config.set({"distributed.scheduler.allowed-failures": allowed_failures}):
+        return distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                        dashboard_address=None)
+
+
+def test_a_local_cluster_of_two_workers_gives_the_in_process_table(buffer, reference):
+    got = run_on_cluster(buffer, split_cases(CASES, 3), "local", jobs=2, progress=False)
+    pd.testing.assert_frame_equal(got, reference)
+    assert list(got.index) == list(CASES.index) and (got["error"] == "").all()
+
+
+def _dies_once(marker: Path):
+    def batch(buffer, cases):
+        if 3.0 in set(cases["v0"]) and not marker.exists():  # the first batch, its first run
+            marker.write_text(str(os.getpid()))
+            os.kill(os.getpid(), signal.SIGKILL)
+        return simulate_many(buffer, cases)
+    return batch
+
+
+def test_a_worker_killed_mid_run_has_its_batch_run_again(buffer, reference, tmp_path):
+    marker = tmp_path / "killed"
+    with _cluster(allowed_failures=3) as cluster:
+        got = run_on_cluster(buffer, split_cases(CASES, 3), cluster.scheduler_address,
+                             progress=False, batch_function=_dies_once(marker))
+    assert marker.is_file()  # a worker did die, while running a batch
+    pd.testing.assert_frame_equal(got, reference)
+
+
+def _always_dies(buffer, cases):
+    if 4.0 in set(cases["v0"]):
+        os.kill(os.getpid(), signal.SIGKILL)
+    return simulate_many(buffer, cases)
+
+
+def test_a_batch_that_kills_every_worker_stops_the_run_with_one_error(buffer):
+    with _cluster(allowed_failures=1) as cluster:
+        with pytest.raises(BatchError, match=r"batch 0 \(landings 0-2\) killed the workers"):
+            run_on_cluster(buffer, split_cases(CASES, 3), cluster.scheduler_address,
+                           progress=False, batch_function=_always_dies)
+
+
+def test_an_unreachable_scheduler_is_one_error():
+    with pytest.raises(BatchError, match="cannot connect"):
+        run_on_cluster(lumped.load_buffer(), split_cases(CASES, 3), "tcp://127.0.0.1:9",
+                       progress=False)
+
+
+@pytest.mark.parametrize("bad", ["tcp://host", "remote", "http://x:1", "tcp://:8786"])
+def test_a_malformed_scheduler_is_named(bad):
+    with pytest.raises(ParameterError, match="--scheduler"):
+        check_scheduler(bad)
