@@ -440,48 +440,6 @@ def test_a_sweep_keeps_its_landings_when_some_fail(tmp_path, capsys):
     _one_error_line(capsys, "--mass-range", "gas preload")
 
 
-_DYING = {}
-
-
-def _dying_landing(task):
-    """A sweep task whose worker dies at one touchdown speed (forked workers see _DYING)."""
-    if task[0] == _DYING["v0"]:
-        os._exit(9)
-    return _DYING["landing"](task)
-
-
-def test_a_sweep_whose_worker_dies_stops_with_one_error(tmp_path, capsys, monkeypatch):
-    """A worker killed mid-sweep (the OOM killer, kill -9) ends the sweep with one error
-    naming it, and writes nothing; it does not wait for landings that never come."""
-    from validation.handlers import sweep
-    points = sweep.design(6, (2.0, 4.0), (20000.0, 30000.0), 0)
-    monkeypatch.setitem(_DYING, "v0", float(points[2][0]))
-    monkeypatch.setitem(_DYING, "landing", sweep._landing)
-    monkeypatch.setattr(sweep, "_landing", _dying_landing)
-
-    def hung(signum, frame):  # a pool that waits for the lost landings would hang here
-        raise TimeoutError("the sweep waited 60 s for a dead worker's landings")
-
-    previous = signal.signal(signal.SIGALRM, hung)
-    signal.alarm(60)
-    try:
-        _run_dying_sweep(sweep, points, tmp_path, capsys, monkeypatch)
-    finally:
-        signal.alarm(0)
-        signal.signal(signal.SIGALRM, previous)
-
-
-def _run_dying_sweep(sweep, points, tmp_path, capsys, monkeypatch):
-    with pytest.raises(sweep.SweepError, match="a worker process died"):
-        sweep.run_sweep(BUFFER_TOML, points, "variable", 0.3, jobs=2, progress=False)
-    out = tmp_path / "s.csv"
-    monkeypatch.setattr(sweep, "design", lambda *a: points)
-    assert main(["sweep", "--count", "6", "--jobs", "2", "--no-progress", "--t-end", "0.3",
-                 "--out", str(out)]) == 2
-    _one_error_line(capsys, "a worker process died")
-    assert not out.exists()
-
-
 def test_sigterm_stops_a_parallel_sweep_at_once(tmp_path):
     """SIGTERM to `hpbuffer sweep --jobs 2`: exit 143 within seconds, no workers left, no CSV
     (the executor alone would first finish the landings it had handed out)."""

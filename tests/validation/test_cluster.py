@@ -4,6 +4,8 @@ one BatchError; never a landing silently missing."""
 import os
 import signal
 import sys
+import threading
+import time
 from pathlib import Path
 
 import cloudpickle
@@ -88,3 +90,47 @@ def test_an_unreachable_scheduler_is_one_error():
 def test_a_malformed_scheduler_is_named(bad):
     with pytest.raises(ParameterError, match="--scheduler"):
         check_scheduler(bad)
+
+
+def _kill_one_worker_when_busy(cluster, killed: list):
+    """Wait until the cluster's workers run a landing batch, then SIGKILL one of them."""
+    with distributed.Client(cluster.scheduler_address) as client:
+        deadline = time.monotonic() + 120
+        while time.monotonic() < deadline:
+            busy = [w for w, tasks in client.processing().items() if tasks]
+            if busy:
+                pid = client.run(os.getpid, workers=[busy[0]])[busy[0]]
+                os.kill(pid, signal.SIGKILL)
+                killed.append(pid)
+                return
+            time.sleep(0.05)
+
+
+def test_a_sweep_whose_worker_is_killed_stops_with_one_error_and_no_csv(tmp_path, capsys):
+    """`hpbuffer sweep --scheduler tcp://...` on a cluster that allows no worker death: a
+    worker killed mid-run ends the sweep with one error line naming the batch, and no CSV."""
+    from validation.cli import main
+    out = tmp_path / "s.csv"
+    with _cluster(allowed_failures=0) as cluster:
+        killed = []
+        killer = threading.Thread(target=_kill_one_worker_when_busy, args=(cluster, killed))
+        killer.start()
+        status = main(["sweep", "--count", "400", "--batch-size", "50", "--no-progress",
+                       "--scheduler", cluster.scheduler_address, "--out", str(out)])
+        killer.join()
+    assert killed and status == 2 and not out.exists()
+    err = [line for line in capsys.readouterr().err.splitlines()
+           if line.startswith("hpbuffer sweep")]
+    assert len(err) == 1 and "killed the workers" in err[0] and "batch" in err[0], err
+
+
+def test_the_sweep_table_is_the_same_in_process_and_on_two_workers(tmp_path):
+    from validation.cli import main
+    tables = []
+    for extra in (["--jobs", "1"], ["--jobs", "2"]):
+        out = tmp_path / f"s{len(tables)}.csv"
+        assert main(["sweep", "--count", "10", "--batch-size", "3", "--no-progress",
+                     "--seed", "4", "--out", str(out), *extra]) == 0
+        tables.append(pd.read_csv(out))
+    pd.testing.assert_frame_equal(tables[0], tables[1])
+    assert list(tables[0].columns[:3]) == ["v0_m_s", "mass_kg", "error"]

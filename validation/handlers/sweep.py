@@ -6,21 +6,20 @@ import math
 import os
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
-from concurrent.futures.process import BrokenProcessPool
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from scipy.stats import qmc
-from tqdm import tqdm
 
-from lumped import LumpedError, ParameterError, load_buffer, simulate
+from lumped import ParameterError, load_buffer
 from lumped.plant import min_landing_mass_kg
 
+from validation.io.cluster import (DEFAULT_BATCH_SIZE, LOCAL, check_scheduler, run_batches,
+                                   split_cases)
 from validation.io.outputs import check_output_file
 
-_WORKER_BUFFER = None
+SWEEP_COLUMNS = ("v0_m_s", "mass_kg", "error")
+"""The first columns of the CSV: the landing's touchdown speed and mass, and its error."""
 
 
 def design(count: int, v0_range, mass_range, seed: int = 0) -> np.ndarray:
@@ -37,69 +36,33 @@ def design(count: int, v0_range, mass_range, seed: int = 0) -> np.ndarray:
     return qmc.scale(unit, [v0_range[0], mass_range[0]], [v0_range[1], mass_range[1]])
 
 
-def _init(params_path: str) -> None:
-    global _WORKER_BUFFER
-    _WORKER_BUFFER = load_buffer(params_path)
+def sweep_cases(points: np.ndarray, damper: str, t_end: float) -> pd.DataFrame:
+    """The case table of lumped.simulate_many: one row per (v0, mass) of ``points``."""
+    return pd.DataFrame({"v0": points[:, 0].astype(float), "mass": points[:, 1].astype(float),
+                         "damper": damper, "t_end": float(t_end)})
 
 
-def _landing(task) -> dict:
-    """One CSV row; a landing that fails (e.g. no maximum stroke by --t-end) keeps its row
-    with the error in ``error`` and empty metrics, so the other landings are kept."""
-    v0, mass, damper, t_end = task
-    row = {"v0_m_s": v0, "mass_kg": mass, "error": ""}
-    try:
-        metrics = simulate(_WORKER_BUFFER, v0=v0, mass=mass, damper=damper, t_end=t_end).metrics
-    except LumpedError as error:
-        row["error"] = str(error)
-        return row
-    row.update(metrics.as_dict(separator="_"))
-    return row
-
-
-class SweepError(LumpedError, RuntimeError):
-    """A sweep that cannot finish: a worker process died."""
-
-
-def _terminate_workers(pool: ProcessPoolExecutor) -> None:
-    """Stop a pool's worker processes at once (the executor has no public call for it before
-    Python 3.14: its ``_processes``)."""
-    for process in list((getattr(pool, "_processes", None) or {}).values()):
-        process.terminate()
-
-
-def run_sweep(params: Path, points: np.ndarray, damper: str, t_end: float, jobs: int,
-              progress: bool = True) -> pd.DataFrame:
-    """Simulate every (v0, mass) of ``points``; rows in the order of ``points``."""
-    tasks = [(float(v), float(m), damper, t_end) for v, m in points]
-    bar = tqdm(total=len(tasks), unit="landing", disable=not progress, file=sys.stderr)
-    rows = []
-    if jobs <= 1:
-        _init(str(params))
-        for task in tasks:
-            rows.append(_landing(task))
-            bar.update()
-    else:
-        pool = ProcessPoolExecutor(jobs, initializer=_init, initargs=(str(params),))
-        try:
-            for row in pool.map(_landing, tasks, chunksize=max(1, len(tasks) // (8 * jobs))):
-                rows.append(row)
-                bar.update()
-        except BrokenProcessPool:
-            raise SweepError(f"a worker process died after {len(rows)} of {len(tasks)} "
-                             "landings (killed, or out of memory); nothing was written") from None
-        except BaseException:  # Ctrl-C, SIGTERM: end now, not after the landings handed out
-            _terminate_workers(pool)
-            raise
-        finally:
-            pool.shutdown(wait=True, cancel_futures=True)
-    bar.close()
-    return pd.DataFrame(rows)
+def run_sweep(buffer, points: np.ndarray, damper: str, t_end: float, jobs: int,
+              progress: bool = True, scheduler: str = LOCAL,
+              batch_size: int = DEFAULT_BATCH_SIZE) -> pd.DataFrame:
+    """Simulate every (v0, mass) of ``points`` on ``scheduler`` (validation.io.cluster); rows
+    in the order of ``points``: v0_m_s, mass_kg, error, then the flat metrics (empty for a
+    landing that failed, its message in ``error``)."""
+    cases = sweep_cases(points, damper, t_end)
+    metrics = run_batches(buffer, split_cases(cases, batch_size), scheduler, jobs, progress)
+    table = pd.concat([pd.DataFrame({"v0_m_s": cases["v0"], "mass_kg": cases["mass"]}),
+                       metrics], axis=1)
+    first = list(SWEEP_COLUMNS)
+    return table[first + [c for c in table.columns if c not in first]].reset_index(drop=True)
 
 
 def run(args: argparse.Namespace) -> int:
     buffer = load_buffer(args.params)  # one clear error before any worker starts
     if args.jobs < 1:
         raise ParameterError(f"--jobs must be at least 1, got {args.jobs}")
+    check_scheduler(args.scheduler)
+    if args.batch_size < 1:
+        raise ParameterError(f"--batch-size must be at least 1, got {args.batch_size}")
     check_output_file(args.out, "--out", (".csv",))
     lightest = min_landing_mass_kg(buffer)
     if args.mass_range[0] <= lightest:
@@ -108,8 +71,9 @@ def run(args: argparse.Namespace) -> int:
                              f"preload P0 A_eff ({args.params}): the buffer would not compress")
     points = design(args.count, args.v0_range, args.mass_range, args.seed)
     start = time.perf_counter()
-    table = run_sweep(args.params, points, args.damper, args.t_end, args.jobs,
-                      progress=not args.no_progress)
+    table = run_sweep(buffer, points, args.damper, args.t_end, args.jobs,
+                      progress=not args.no_progress, scheduler=args.scheduler,
+                      batch_size=args.batch_size)
     wall = time.perf_counter() - start
     tmp = args.out.with_name(f".{args.out.name}.tmp")
     table.to_csv(tmp, index=False)
@@ -118,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     done = table[~failed]
     bottomed = int(done["bottomed_out"].astype(bool).sum())
     unsettled = int((~done["settled"].astype(bool) & ~done["bottomed_out"].astype(bool)).sum())
-    print(f"{len(table)} landings in {wall:.1f} s ({args.jobs} jobs); {bottomed} bottomed out "
+    print(f"{len(table)} landings in {wall:.1f} s ({_where(args)}); {bottomed} bottomed out "
           f"and {unsettled} not settled by --t-end (static columns empty for both); "
           f"wrote {args.out}")
     if failed.any():
@@ -128,3 +92,9 @@ def run(args: argparse.Namespace) -> int:
               f"{first['error']}", file=sys.stderr)
         return 1
     return 0
+
+
+def _where(args) -> str:
+    if args.scheduler != LOCAL:
+        return f"on {args.scheduler}"
+    return "in this process" if args.jobs == 1 else f"{args.jobs} local workers"
