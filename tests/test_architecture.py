@@ -31,6 +31,8 @@ LOCAL_IMPORT_ALLOWED = {
     "threadpoolctl": "optional: limits BLAS threads where it is installed",
     "CoolProp": "real-gas nitrogen: takes seconds to import, loaded only by a real-gas model",
     "sympy": "symbolic sources of the manufactured solution, derived only when it is built",
+    "distributed": "dask.distributed (its scheduler, comms, tornado) takes about a second to "
+                   "import: loaded only when sweep or envelope runs its batches on a cluster",
     "numpy": "one quadrature of lumped.passages: its names and scalar laws load without numpy "
              "(the CLI's parser reads the passage names)",
 }
