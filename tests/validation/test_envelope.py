@@ -171,16 +171,18 @@ def test_a_bad_spec_is_one_error_naming_its_entry(tmp_path, capsys, text, messag
     assert not out.exists()
 
 
-def test_a_stopped_envelope_leaves_the_earlier_result(tmp_path):
-    """Ctrl-C (SIGINT) during the landings: the command ends, the earlier --out folder is as it
-    was, and no staging folder is left beside it."""
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_a_stopped_envelope_leaves_the_earlier_result(tmp_path, jobs):
+    """Ctrl-C (SIGINT) during the landings, in process or on a LocalCluster: the command ends
+    within seconds, the earlier --out folder is as it was, no staging folder is left beside
+    it."""
     spec = _spec(tmp_path, SPEED + MASS)
     out = tmp_path / "out"
     assert main(["envelope", "--spec", str(spec), "--samples", "2", "--jobs", "1",
                  "--no-progress", "--no-figures", "--out", str(out)]) == 0
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     process = subprocess.Popen([sys.executable, "-m", "validation.cli", "envelope", "--spec",
-                                str(spec), "--samples", "512", "--jobs", "1", "--no-progress",
+                                str(spec), "--samples", "512", "--jobs", jobs, "--no-progress",
                                 "--out", str(out)], cwd=ROOT, stderr=subprocess.PIPE,
                                text=True)
     time.sleep(6.0)
