@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -191,3 +192,24 @@ def test_a_stopped_envelope_leaves_the_earlier_result(tmp_path, jobs):
     assert process.wait(timeout=30) != 0
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".out")] == []
+
+
+def test_the_gas_preload_follows_nitrogens_isochore_within_1p5_percent(tmp_path):
+    """P0 = p_charge T / T_charge against real nitrogen at the charge's density (CoolProp, Span
+    et al. 2000) from 2 MPa at 20 degC: within 1.5 % from -40 to 80 degC, and the ideal ratio
+    itself exactly."""
+    from CoolProp.CoolProp import PropsSI
+    from validation.envelope.sampling import input_table, landing_cases
+    spec = load_spec(_spec(tmp_path, "[envelope]\ngas_charge_temperature = { value = 20.0, "
+                                     "unit = \"degC\" }\n[inputs.gas_temperature]\n"
+                                     "distribution = \"uniform\"\nlow = -40\nhigh = 80\n"
+                                     "unit = \"degC\"\n"), lumped.load_buffer())
+    temperatures = np.array([[233.15], [273.15], [293.15], [353.15]])
+    cases, derived = landing_cases(spec, lumped.load_buffer(),
+                                   input_table(spec, temperatures, ["A"] * 4))
+    density = PropsSI("D", "T", 293.15, "P", 2.0e6, "Nitrogen")
+    for t, p0, override in zip(temperatures[:, 0], derived["gas_initial_pressure_Pa"],
+                               cases["overrides"]):
+        assert p0 == pytest.approx(2.0e6 * t / 293.15, rel=1e-14)
+        assert override == {("gas", "initial_pressure_Pa"): p0}
+        assert p0 == pytest.approx(PropsSI("P", "T", t, "D", density, "Nitrogen"), rel=0.015)

@@ -19,7 +19,8 @@ landing runs.
 INPUTS names every input and its quantity. An input left out keeps the parameter file's value.
 The gas precharge pressure is the charge's at ``gas_charge_temperature``; at the landing's gas
 temperature the closed, full-length column holds P0 = p_charge T / T_charge (ideal gas at constant
-volume; nitrogen's Z stays within 1 % of 1 at 2 MPa from -40 to 80 degC). A hole's input is the
+volume; from 2 MPa at 20 degC real nitrogen's isochore lies 1.3 % below it at -40 degC and
+0.8 % above at 80 degC, tests/validation/test_envelope.py). A hole's input is the
 deviation of its diameter from the parameter file's.
 """
 from __future__ import annotations
