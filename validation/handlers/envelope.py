@@ -18,7 +18,7 @@ from validation.envelope import figures
 from validation.envelope.sampling import (input_table, landing_cases, monte_carlo_rows,
                                           saltelli_sample)
 from validation.envelope.spec import SI_NAMES, EnvelopeSpec, load_spec
-from validation.envelope.statistics import (QUANTILE_METRICS, QUANTILES,
+from validation.envelope.statistics import (QUANTILE_METRICS, QUANTILES, Quantile,
                                             quantile_with_interval, sobol_indices,
                                             wilson_proportion)
 from validation.io.cluster import check_scheduler, run_batches, split_cases
@@ -107,21 +107,11 @@ def statistics(spec: EnvelopeSpec, landings: pd.DataFrame, seed: int):
 
 def draw(rows: pd.DataFrame, summary: dict, folder: Path) -> None:
     """The histograms, and the speed x mass map when both vary."""
-    quantiles = {m: {name: _Q(**q) for name, q in qs.items()}
+    quantiles = {m: {name: Quantile(**q) for name, q in qs.items()}
                  for m, qs in summary["quantiles"].items()}
     figures.histograms(rows, quantiles, folder / HISTOGRAMS_FILE)
     if {"landing_speed", "mass"} <= set(summary["inputs"]):
         figures.speed_mass_map(rows, folder / MAP_FILE)
-
-
-@dataclasses.dataclass(frozen=True)
-class _Q:
-    p: float
-    value: float
-    low: float
-    high: float
-    confidence: float
-    n: int
 
 
 def report(summary: dict, wall: float, out: Path) -> int:
