@@ -2,7 +2,6 @@
 same landings in process and on a LocalCluster of 2 workers, one clear error per bad spec, and
 an earlier result kept when a run is stopped."""
 import json
-import os
 import signal
 import subprocess
 import sys

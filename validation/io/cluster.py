@@ -23,9 +23,6 @@ from lumped.errors import LumpedError, ParameterError
 from lumped.parameters import BufferParameters
 
 LOCAL = "local"
-SCHEDULER_HELP = ("where the batches run: 'local' (default) starts a LocalCluster of --jobs "
-                  "worker processes on this machine (--jobs 1: in this process, no cluster); "
-                  "tcp://HOST:PORT connects to a running `dask scheduler` and its workers")
 CONNECT_TIMEOUT_S = 10.0
 DEFAULT_BATCH_SIZE = 32
 
@@ -133,10 +130,8 @@ def _span(i, batches) -> str:
 
 
 def _failure(futures, batches, distributed) -> BatchError:
-    """One BatchError for the first batch (in order) that failed: a task that killed its
-    workers, an error raised in it, or the cluster gone (its batches cancelled)."""
-    distributed.wait(futures, timeout=CONNECT_TIMEOUT_S, return_when="ALL_COMPLETED") \
-        if all(f.status in ("finished", "error", "cancelled") for f in futures) else None
+    """One BatchError for the first batch (in order) that has failed by now: a task that
+    killed its workers, an error raised in it, or the cluster gone (its batches cancelled)."""
     failed = [(i, f) for i, f in enumerate(futures) if f.status == "error"]
     if failed:
         i, future = failed[0]
