@@ -159,6 +159,17 @@ def test_sigterm_during_a_run_leaves_the_earlier_result_and_no_staging_folder(tm
     (["sweep", "--count", "2", "--jobs", "0", "--out", "{tmp}/s.csv"], "--jobs"),
     (["sweep", "--count", "2", "--v0-range", "1", "inf", "--out", "{tmp}/s.csv"], "--v0-range"),
     (["sweep", "--count", "2", "--seed", "-1", "--out", "{tmp}/s.csv"], "--seed"),
+    (["sweep", "--count", "2", "--scheduler", "remote:8786", "--out", "{tmp}/s.csv"],
+     "--scheduler must be 'local' or tcp://HOST:PORT"),
+    (["sweep", "--count", "2", "--batch-size", "0", "--out", "{tmp}/s.csv"], "--batch-size"),
+    (["envelope", "--spec", "data/envelope_example.toml", "--samples", "1", "--out",
+      "{tmp}/e"], "--samples must be at least 2"),
+    (["envelope", "--spec", "data/envelope_example.toml", "--samples", "4", "--jobs", "0",
+      "--out", "{tmp}/e"], "--jobs"),
+    (["envelope", "--spec", "data/envelope_example.toml", "--samples", "4", "--scheduler",
+      "tcp://x", "--out", "{tmp}/e"], "--scheduler"),
+    (["envelope", "--spec", "{tmp}/missing.toml", "--samples", "4", "--out", "{tmp}/e"],
+     "envelope spec not found"),
 ])
 def test_output_paths_and_options_are_checked_before_any_work(args, needle, tmp_path, capsys):
     args = [a.replace("{tmp}", str(tmp_path)) for a in args]
