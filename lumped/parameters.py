@@ -21,6 +21,11 @@ PASSAGE_LAWS = ("laminar", "orifice")
 """``[passages] law``: the paper's Hagen-Poiseuille holes and laminar annulus, or every hole by
 the orifice law (lumped.passages.orifice_pressure_drop_Pa) and the annulus over all Reynolds
 numbers (lumped.passages.annulus_pressure_drop_Pa)."""
+TAPER_PROFILES = ("linear", "spline")
+"""``[annulus] taper_profile``: the paper's linear taper d_7 -> d_6 over taper_length_m, or a
+monotone cubic (PCHIP, lumped.taper) through the knots (taper_knot_stroke_m,
+taper_knot_diameter_m): diameters within [d_6, d_7] that do not increase along the stroke."""
+MIN_TAPER_KNOTS = 2
 GAS_MODELS = ("polytropic", "real")
 """``[gas] model``: the paper's polytrope (eq. 8), or real-gas nitrogen with a temperature state
 and heat to the wall through a thermal time constant (lumped.real_gas)."""
@@ -28,8 +33,9 @@ and heat to the wall through a thermal time constant (lumped.real_gas)."""
 
 def optional(default, kind: str = "float", choices: tuple[str, ...] = ()):
     """A parameter the data file may leave out (``default`` then: today's model). ``kind``:
-    "float" (positive), "choice" (one of ``choices``), "time_constant" (positive, inf allowed)
-    or "fraction" (in [0, 1))."""
+    "float" (positive), "choice" (one of ``choices``), "time_constant" (positive, inf allowed),
+    "fraction" (in [0, 1)), "floats" (a list of positive numbers) or "strokes" (a list of
+    numbers >= 0)."""
     return field(default=default, metadata={"kind": kind, "choices": choices})
 
 
@@ -104,12 +110,20 @@ class FlowHole:
 
 @dataclass(frozen=True)
 class Annulus:
+    """The annular chamber around the spool's guide. Its bore tapers from d_7
+    (``chamber_large_diameter_m``) at touchdown to d_6 (``chamber_small_diameter_m``):
+    ``taper_profile`` "linear" (the paper's) over ``taper_length_m``, or "spline" through the
+    knots ``taper_knot_stroke_m`` (m of stroke, increasing, from 0) and
+    ``taper_knot_diameter_m`` (m, within [d_6, d_7], not increasing)."""
     chamber_large_diameter_m: float
     chamber_small_diameter_m: float
     fixed_chamber_diameters_m: tuple[float, ...]
     spool_guide_diameter_m: float
     initial_length_m: float
     taper_length_m: float
+    taper_profile: str = optional("linear", "choice", TAPER_PROFILES)
+    taper_knot_stroke_m: tuple[float, ...] = optional((), "strokes")
+    taper_knot_diameter_m: tuple[float, ...] = optional((), "floats")
 
 
 @dataclass(frozen=True)
@@ -295,10 +309,11 @@ def _coerce(value, kind, label, path, choices=()):
                 or not 0.0 <= value < 1.0:
             raise ParameterError(f"{path}: {label} must be a number in [0, 1), got {value!r}")
         return float(value)
-    if kind == "floats":
+    if kind in ("floats", "strokes"):
         if not isinstance(value, list) or not value:
             raise ParameterError(f"{path}: {label} must be a non-empty list of numbers")
-        return tuple(_positive_number(v, label, path) for v in value)
+        number = _positive_number if kind == "floats" else _nonnegative_number
+        return tuple(number(v, f"{label}[{i}]", path) for i, v in enumerate(value))
     number = _positive_number(value, label, path)
     if kind == "int":
         if number != int(number):
@@ -313,6 +328,15 @@ def _positive_number(value, label, path):
     number = float(value)
     if not math.isfinite(number) or number <= 0.0:
         raise ParameterError(f"{path}: {label} must be positive, got {value!r}")
+    return number
+
+
+def _nonnegative_number(value, label, path):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ParameterError(f"{path}: {label} must be a number, got {value!r}")
+    number = float(value)
+    if not math.isfinite(number) or number < 0.0:
+        raise ParameterError(f"{path}: {label} must be a number >= 0, got {value!r}")
     return number
 
 
@@ -334,9 +358,9 @@ def _check_all_values(buffer, path):
             continue
         for key, kind in kinds.items():
             value = getattr(record, key)
-            if value is None:
+            if value is None or value == ():   # an optional entry left out
                 continue
-            if kind == "floats":
+            if kind in ("floats", "strokes"):
                 _coerce(list(value), kind, f"[{name}] {key}", path)
             else:
                 _coerce(value, kind, f"[{name}] {key}", path, _choices(cls, key))
@@ -362,6 +386,49 @@ def _check_options(b: BufferParameters, path: str) -> None:
                      or b.gas.thermal_time_constant_s != math.inf):
         raise ParameterError(f"{path}: [gas] wall_temperature_K and thermal_time_constant_s act "
                              "only with [gas] model = 'real'")
+    _check_taper(b, path)
+
+
+def _check_taper(b: BufferParameters, path: str) -> None:
+    """The spline taper's knots: both lists, of one length >= MIN_TAPER_KNOTS, strokes
+    increasing from >= 0 to <= [cylinders] stroke_end_m, diameters within [d_6, d_7] that do
+    not increase; the linear taper takes no knots (one error naming the key and file)."""
+    ann = b.annulus
+    strokes, diameters = ann.taper_knot_stroke_m, ann.taper_knot_diameter_m
+    if ann.taper_profile == "linear":
+        given = [k for k, v in (("taper_knot_stroke_m", strokes),
+                                ("taper_knot_diameter_m", diameters)) if v]
+        if given:
+            raise ParameterError(f"{path}: [annulus] {given[0]} acts only with [annulus] "
+                                 "taper_profile = 'spline'")
+        return
+    for key, values in (("taper_knot_stroke_m", strokes), ("taper_knot_diameter_m", diameters)):
+        if len(values) < MIN_TAPER_KNOTS:
+            raise ParameterError(f"{path}: [annulus] taper_profile = 'spline' needs [annulus] "
+                                 f"{key} with at least {MIN_TAPER_KNOTS} knots, got "
+                                 f"{len(values)}")
+    if len(strokes) != len(diameters):
+        raise ParameterError(f"{path}: [annulus] taper_knot_stroke_m has {len(strokes)} knots, "
+                             f"taper_knot_diameter_m {len(diameters)}: one diameter per knot")
+    for i in range(1, len(strokes)):
+        if not strokes[i] > strokes[i - 1]:
+            raise ParameterError(f"{path}: [annulus] taper_knot_stroke_m[{i}] = {strokes[i]} m "
+                                 f"does not exceed taper_knot_stroke_m[{i - 1}] = "
+                                 f"{strokes[i - 1]} m: the knots must increase along the stroke")
+    if strokes[-1] > b.cylinders.stroke_end_m:
+        raise ParameterError(f"{path}: [annulus] taper_knot_stroke_m[{len(strokes) - 1}] = "
+                             f"{strokes[-1]} m lies beyond [cylinders] stroke_end_m = "
+                             f"{b.cylinders.stroke_end_m} m")
+    small, large = ann.chamber_small_diameter_m, ann.chamber_large_diameter_m
+    for i, d in enumerate(diameters):
+        if not small <= d <= large:
+            raise ParameterError(f"{path}: [annulus] taper_knot_diameter_m[{i}] = {d} m lies "
+                                 f"outside [chamber_small_diameter_m, chamber_large_diameter_m] "
+                                 f"= [{small}, {large}] m")
+        if i and d > diameters[i - 1]:
+            raise ParameterError(f"{path}: [annulus] taper_knot_diameter_m[{i}] = {d} m exceeds "
+                                 f"taper_knot_diameter_m[{i - 1}] = {diameters[i - 1]} m: the "
+                                 "bore must not widen along the stroke (a monotone taper)")
 
 
 POLYTROPIC_MAX = 5.0 / 3.0

@@ -29,6 +29,7 @@ from lumped.passages import (INERTANCE_PASSAGES, SPOOL_INERTANCE_PASSAGES,
                              hagen_poiseuille_kernel, parallel_inertance, slow_change_inertance,
                              tube_inertance_kernel)
 from lumped.split import HoleSet, SplitMemory
+from lumped.taper import BoreProfile, spline_profile
 
 DAMPERS = ("variable", "fixed")
 INERTANCE_SLOPE_STEP_M = 1.0e-8   # central-difference step in bore radius and length, m
@@ -105,6 +106,9 @@ class Plant:
     orifice: OrificePassages | None = None
     real_gas: RealGasCharge | None = None
     oil_chambers: OilChambers | None = None
+    bore_profile: BoreProfile | None = None
+    """The variable damper's spline taper ([annulus] taper_profile = "spline"); None: the
+    linear taper bore_large_m -> bore_small_m over taper_m (the paper's), or the fixed damper."""
     split_memory: SplitMemory = field(default_factory=SplitMemory, compare=False, repr=False)
 
     @property
@@ -161,8 +165,9 @@ def build_plant(buffer: BufferParameters, mass_kg: float | None = None, damper: 
     mass_kg : float, optional
         Landing mass m_r in kg (default: the data file's vehicle mass).
     damper : {"variable", "fixed"}
-        Variable: the annular chamber tapers from d_7 to d_6 along the stroke. Fixed: a constant
-        chamber diameter, ``fixed_diameter_m`` or the first of Table 2's.
+        Variable: the annular chamber tapers from d_7 to d_6 along the stroke ([annulus]
+        taper_profile: linearly, or through the spline's knots). Fixed: a constant chamber
+        diameter, ``fixed_diameter_m`` or the first of Table 2's.
     calibration : Calibration, optional
         Resistance factors from flow2d (default: pure Hagen-Poiseuille).
     """
@@ -182,6 +187,8 @@ def build_plant(buffer: BufferParameters, mass_kg: float | None = None, damper: 
     require_whole_inertance_group(name for name, _ in calibration.inertance_factors)
     oil, ann = buffer.oil, buffer.annulus
     large, small = ann.chamber_large_diameter_m, ann.chamber_small_diameter_m
+    profile = (spline_profile(ann.taper_knot_stroke_m, ann.taper_knot_diameter_m)
+               if damper == "variable" and ann.taper_profile == "spline" else None)
     if damper == "fixed":
         large = small = (ann.fixed_chamber_diameters_m[0] if fixed_diameter_m is None
                          else float(fixed_diameter_m))
@@ -226,6 +233,7 @@ def build_plant(buffer: BufferParameters, mass_kg: float | None = None, damper: 
         density_kg_m3=oil.density_kg_m3,
         stroke_end_m=buffer.cylinders.stroke_end_m,
         inertance_inner_kg_m4=inner_inertance(buffer, calibration),
+        bore_profile=profile,
         **_spool_group_inertance_constants(buffer, calibration),
         **_physical_options(buffer, calibration),
     )
@@ -319,7 +327,10 @@ def _inner_conductance(buffer, calibration):
 
 
 def bore_radius(plant: Plant, x: float) -> float:
-    """Radius of the annular chamber at stroke x: linear taper d_7 -> d_6 over taper_m, in m."""
+    """Radius of the annular chamber at stroke x (m): linear taper d_7 -> d_6 over taper_m,
+    or the spline of :attr:`Plant.bore_profile`, in m."""
+    if plant.bore_profile is not None:
+        return plant.bore_profile.radius_m(x)
     s = min(max(x / plant.taper_m, 0.0), 1.0)
     return plant.bore_large_m + (plant.bore_small_m - plant.bore_large_m) * s
 
@@ -373,7 +384,10 @@ def spool_group_inertance(plant: Plant, x: float, xh: float) -> float:
 
 def bore_slope(plant: Plant, x: float) -> float:
     """dr_o/dx of :func:`bore_radius` (dimensionless): the taper's inside [0, taper_m), 0 beyond
-    (the right-hand derivative at the ends, the direction the compression stroke goes)."""
+    (the right-hand derivative at the ends, the direction the compression stroke goes); the
+    spline's derivative inside its knots, 0 outside."""
+    if plant.bore_profile is not None:
+        return plant.bore_profile.slope(x)
     if 0.0 <= x < plant.taper_m:
         return (plant.bore_small_m - plant.bore_large_m) / plant.taper_m
     return 0.0
