@@ -121,6 +121,35 @@ def update_values(path: str | Path, updates: dict[tuple[str, str], float],
     write_text_atomic(path, "".join(lines))
 
 
+def with_section_entries(text: str, section: str, entries: dict[str, str],
+                         where: str = "parameter file") -> str:
+    """``text`` of a data file with the lines ``{key: line}`` set in ``[section]``: a line
+    already there for the key is replaced in place, a new one goes after the section's last
+    entry; comments and every other line are kept.
+
+    Raises
+    ------
+    ParameterError
+        ``[section]`` is not in the text.
+    """
+    lines = text.splitlines(keepends=True)
+    pending, section_now, last = dict(entries), None, None
+    for i, line in enumerate(lines):
+        header = _SECTION.match(line)
+        if header:
+            section_now = header.group(1)
+            continue
+        key = _VALUE.match(line)
+        if section_now == section and key:
+            last = i
+            if key.group("key") in pending:
+                lines[i] = pending.pop(key.group("key")).rstrip("\n") + "\n"
+    if last is None:
+        raise ParameterError(f"{where}: no section [{section}] with entries to extend")
+    lines[last + 1:last + 1] = [line.rstrip("\n") + "\n" for line in pending.values()]
+    return "".join(lines)
+
+
 def write_text_atomic(path: str | Path, text: str) -> None:
     """Write a UTF-8 text file through a temporary sibling and an atomic rename (a reader
     never sees half a file); the parent folders are made as needed."""

@@ -117,8 +117,9 @@ def termination_as_exit():
 
 
 def handler(command: str):
-    """The ``run(args)`` of the command named ``command`` (its module imported now)."""
-    return importlib.import_module(f"{HANDLERS}.{command}").run
+    """The ``run(args)`` of the command named ``command`` (its module imported now; a dash in
+    the name is an underscore in the module's: ``optimize-taper``)."""
+    return importlib.import_module(f"{HANDLERS}.{command.replace('-', '_')}").run
 
 
 def _run(args) -> int:
