@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 from tqdm import tqdm
 
-from lumped import ParameterError, load_buffer, simulate
+from lumped import LumpedError, ParameterError, load_buffer, simulate
 from lumped.calibration import toml_value
 from lumped.datafile import shown_path, with_section_entries
 from lumped.plant import bore_radius, build_plant
@@ -20,8 +20,8 @@ from lumped.plant import bore_radius, build_plant
 from validation.io.outputs import check_output_folder, dumps, staged_directory
 from validation.report.plots.taper import taper_figure
 from validation.studies.taper_design import (TaperSearch, TaperSpec, compare, envelope_cases,
-                                             load_model, load_spec, search_taper,
-                                             stroke_limit_m)
+                                             load_model, load_spec, population_size,
+                                             search_taper, stroke_limit_m)
 
 FIGURE_SPEEDS_M_S = (3.0, 5.0)
 BORE_SAMPLES = 201
@@ -35,17 +35,19 @@ def run(args: argparse.Namespace) -> int:
     inputs = (args.spec, spec.params_path)
     check_output_folder(args.out, inputs)   # before the search, not after it
     cases = envelope_cases(spec, buffer)
-    members = spec.popsize * spec.knots
+    members = population_size(spec)
     print(f"optimize-taper: {len(cases)} landings per taper ({spec.points}, v0 "
           f"{spec.v0_range_m_s[0]:g}-{spec.v0_range_m_s[1]:g} m/s, mass "
           f"{spec.mass_range_kg[0]:g}-{spec.mass_range_kg[1]:g} kg), {spec.knots} knots, "
           f"differential evolution of {members} members over {spec.generations} generations "
           f"(at most {members * (spec.generations + 1)} tapers), seed {spec.seed}, "
           f"{args.jobs} job(s)", flush=True)
-    search = _search(buffer, spec, args.jobs, not args.no_progress)
+    progress = not args.no_progress
+    search = _search(buffer, spec, args.jobs, progress)
     with staged_directory(args.out, inputs) as tmp:
         (tmp / "taper.toml").write_text(parameter_text(buffer, search, spec), encoding="utf-8")
         optimised = load_buffer(tmp / "taper.toml")   # what simulate --params reads
+        _stage(f"both tapers over the {len(cases)} landings again", progress)
         comparison = compare(buffer, optimised, spec)
         table, summary = comparison.table(), comparison.summary()
         table.to_csv(tmp / "comparison.csv", index=False)
@@ -54,11 +56,16 @@ def run(args: argparse.Namespace) -> int:
         bores.to_csv(tmp / "bore.csv", index=False)
         _knot_table(buffer, search).to_csv(tmp / "knots.csv", index=False)
         search.trace.to_csv(tmp / "search.csv", index=False)
+        _stage("the figure's landings (" + ", ".join(f"{v:g}" for v in FIGURE_SPEEDS_M_S)
+               + " m/s, both tapers)", progress)
         taper_figure(figure_histories(buffer, optimised, spec), bores,
                      stroke_limit_m(buffer, spec), tmp / "taper.png")
         (tmp / "summary.json").write_text(dumps(_summary_json(spec, search, summary)) + "\n")
     _print_tables(table, summary)
-    print(f"wrote {args.out} (taper.toml: hpbuffer simulate --params {args.out}/taper.toml)")
+    _warn_failed(table)
+    rtol = "" if spec.rtol is None else f" --rtol {spec.rtol:g}"
+    print(f"wrote {args.out} (taper.toml: hpbuffer simulate --params {args.out}/taper.toml"
+          f"{rtol})")
     if not comparison.optimised.feasible:
         print("WARNING: no taper found meets the constraints over this envelope (summary.csv: "
               "violation_m); raise [search] generations or popsize, or narrow the envelope",
@@ -67,22 +74,27 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _stage(text: str, progress: bool) -> None:
+    if progress:
+        print(f"  {text} ...", file=sys.stderr, flush=True)
+
+
 def _search(buffer, spec: TaperSpec, jobs: int, progress: bool) -> TaperSearch:
-    total = spec.popsize * spec.knots * (spec.generations + 1)
+    total = population_size(spec) * (spec.generations + 1)
     bar = tqdm(total=total, unit="taper", disable=not progress, file=sys.stderr)
 
     def report(row):
         bar.write(f"  generation {row['generation']}: best score {row['best_score']:.4g} "
                   f"after {row['evaluations']} tapers, {row['elapsed_s']:.0f} s",
                   file=sys.stderr)
-    with _mapper(jobs, bar) as mapper:
+    with population_mapper(jobs, bar) as mapper:
         search = search_taper(buffer, spec, mapper=mapper, report=report)
     bar.close()
     return search
 
 
 @contextmanager
-def _mapper(jobs: int, bar):
+def population_mapper(jobs: int, bar):
     """A map over a population that advances ``bar``: in this process, or in a pool of
     ``jobs`` worker processes (terminated on the way out, Ctrl-C included)."""
     if jobs == 1:
@@ -107,8 +119,10 @@ def parameter_text(buffer, search: TaperSearch, spec: TaperSpec) -> str:
     command = f"hpbuffer optimize-taper --spec {shown_path(spec.path)} --seed {spec.seed}"
     envelope = (f"v0 {spec.v0_range_m_s[0]:g}-{spec.v0_range_m_s[1]:g} m/s x mass "
                 f"{spec.mass_range_kg[0]:g}-{spec.mass_range_kg[1]:g} kg ({spec.points})")
+    tolerance = "the model's default rtol" if spec.rtol is None else f"rtol {spec.rtol:g}"
     fit = (f"{command}: differential evolution (popsize {spec.popsize}, {spec.generations} "
            f"generations, {search.evaluations} tapers) of the worst overload over {envelope} "
+           f"at {tolerance} "
            f"with no bottoming and stroke <= stroke_end_m - {spec.stroke_margin_m:g} m; score "
            f"{search.score:.5g} against the linear taper's {search.linear_score:.5g} "
            "(docs/taper.md: a score above 1000 is a violation)")
@@ -150,15 +164,24 @@ def _knot_table(buffer, search: TaperSearch) -> pd.DataFrame:
 
 
 def figure_histories(linear, optimised, spec: TaperSpec) -> dict:
-    """{(taper, v0): history} at FIGURE_SPEEDS_M_S and the data file's vehicle mass."""
-    return {(name, v0): simulate(buffer, v0=v0, t_end=spec.t_end_s).history
-            for name, buffer in (("linear", linear), ("optimised", optimised))
-            for v0 in FIGURE_SPEEDS_M_S}
+    """{(taper, v0): history} at FIGURE_SPEEDS_M_S, the data file's vehicle mass and the spec's
+    t_end and tolerance; a landing that fails is left out with a warning."""
+    histories = {}
+    for name, buffer in (("linear", linear), ("optimised", optimised)):
+        for v0 in FIGURE_SPEEDS_M_S:
+            try:
+                histories[(name, v0)] = simulate(buffer, v0=v0, t_end=spec.t_end_s,
+                                                 rtol=spec.rtol).history
+            except LumpedError as error:
+                print(f"WARNING: the figure leaves out the {name} taper's {v0:g} m/s landing: "
+                      f"{error}", file=sys.stderr)
+    return histories
 
 
 def _summary_json(spec: TaperSpec, search: TaperSearch, summary: pd.DataFrame) -> dict:
     return {"spec": shown_path(spec.path), "params": shown_path(spec.params_path),
-            "seed": spec.seed, "knot_stroke_m": list(search.strokes_m),
+            "seed": spec.seed, "rtol": spec.rtol, "t_end_s": spec.t_end_s,
+            "knot_stroke_m": list(search.strokes_m),
             "knot_diameter_m": list(search.diameters_m), "search_score": search.score,
             "search_linear_score": search.linear_score, "evaluations": search.evaluations,
             "message": search.message, "comparison": summary.to_dict(orient="records")}
@@ -177,6 +200,16 @@ def _print_tables(table: pd.DataFrame, summary: pd.DataFrame) -> None:
               f"stroke {row['stroke_max_m']:.4f} m (allowed {row['stroke_limit_m']:.4f} m), "
               f"{row['bottomed']} bottomed, {row['failed']} failed, "
               f"{'feasible' if row['feasible'] else 'violates the constraints'}")
+
+
+def _warn_failed(table: pd.DataFrame) -> None:
+    for taper in ("linear", "optimised"):
+        failed = table[table[f"{taper}_error"].fillna("") != ""]
+        if len(failed):
+            first = failed.iloc[0]
+            print(f"WARNING: {len(failed)} landings of the {taper} taper failed (comparison.csv: "
+                  f"{taper}_error), first at v0 = {first['v0_m_s']:g} m/s, mass = "
+                  f"{first['mass_kg']:g} kg: {first[f'{taper}_error']}", file=sys.stderr)
 
 
 def _yes(value) -> str:

@@ -46,7 +46,7 @@ any overload a landing of this buffer reaches (tens of g)."""
 FAILED_LANDING_VIOLATION_M = 1.0
 """The violation counted for a landing that fails (no maximum stroke by t_end), m."""
 POINTS = ("corners+centre", "grid")
-DEFAULTS = {"knots": 5, "popsize": 2, "generations": 3, "t_end_s": 1.0}
+DEFAULTS = {"knots": 5, "popsize": 2, "generations": 2, "t_end_s": 0.5}
 """The entries a spec may leave out (``[envelope] points`` "corners+centre", ``grid`` [3, 3],
 ``[model] rtol`` the model's default, ``[search] seed`` 0): a short search (docs/taper.md)."""
 SPEC_KEYS = {
@@ -227,6 +227,11 @@ def envelope_cases(spec: TaperSpec, buffer: BufferParameters) -> pd.DataFrame:
     return cases
 
 
+def population_size(spec: TaperSpec) -> int:
+    """Members of differential evolution's population: popsize x knots, at least 5 (scipy's)."""
+    return max(5, spec.popsize * spec.knots)
+
+
 def knot_strokes_m(buffer: BufferParameters, knots: int) -> np.ndarray:
     """``knots`` strokes equally spaced over [0, [annulus] taper_length_m], m."""
     return np.linspace(0.0, buffer.annulus.taper_length_m, knots)
@@ -393,8 +398,8 @@ class _CountingMap:
 
 @dataclass(frozen=True)
 class TaperComparison:
-    """The paper's linear taper and the optimised one, each landed again over the envelope at
-    the model's default tolerance (independently of the search)."""
+    """The paper's linear taper and the optimised one, each landed again over the envelope
+    (independently of the search's numbers)."""
     linear: EnvelopeOutcome
     optimised: EnvelopeOutcome
 
@@ -406,18 +411,19 @@ class TaperComparison:
                                                                     "mass": "mass_kg"})
         parts = [left]
         for name, outcome in (("linear", self.linear), ("optimised", self.optimised)):
-            parts.append(outcome.landings[columns].add_prefix(f"{name}_"))
+            # (a failed landing has only its error: its metrics columns are NaN)
+            parts.append(outcome.landings.reindex(columns=columns).add_prefix(f"{name}_"))
         return pd.concat(parts, axis=1)
 
     def summary(self) -> pd.DataFrame:
         """Worst overload, largest stroke, landings bottomed, violation and score of both."""
         rows = []
         for name, outcome in (("linear", self.linear), ("optimised", self.optimised)):
-            frame = outcome.landings
+            frame = outcome.landings.reindex(columns=["stroke_max_m", "bottomed_out", "error"])
             rows.append({"taper": name, "worst_overload_g": outcome.worst_overload_g,
                          "stroke_max_m": float(frame["stroke_max_m"].max()),
                          "stroke_limit_m": outcome.stroke_limit_m,
-                         "bottomed": int(frame["bottomed_out"].fillna(False).astype(bool).sum()),
+                         "bottomed": int((frame["bottomed_out"] == True).sum()),  # noqa: E712
                          "failed": int((frame["error"] != "").sum()),
                          "violation_m": outcome.violation_m, "feasible": outcome.feasible,
                          "score": outcome.score})
@@ -426,8 +432,9 @@ class TaperComparison:
 
 def compare(linear_buffer: BufferParameters, optimised_buffer: BufferParameters,
             spec: TaperSpec) -> TaperComparison:
-    """Both tapers over the envelope at each model's default tolerance (no ``rtol`` column)."""
-    cases = envelope_cases(spec, linear_buffer).drop(columns=["rtol"], errors="ignore")
+    """Both tapers over the envelope at the spec's tolerance, the linear one as the paper's
+    model (no spline), the optimised one as given (loaded from its file)."""
+    cases = envelope_cases(spec, linear_buffer)
     limit = stroke_limit_m(linear_buffer, spec)
     return TaperComparison(evaluate_envelope(linear_buffer, cases, limit),
                            evaluate_envelope(optimised_buffer, cases, limit))
