@@ -173,6 +173,7 @@ def test_the_default_spec_loads():
     ({"search": {"seed": -2}}, r"\[search\] seed must be a whole number >= 0"),
     ({"constraints": {"stroke_margin_m": -0.01}}, r"\[constraints\] stroke_margin_m must be"),
     ({"model": {"t_end_s": 0}}, r"\[model\] t_end_s must be a number > 0"),
+    ({"model": {"rtol": 0.5}}, r"\[model\] rtol must be within \[1e-10, 0.01\]"),
     ({"optimizer": {"x": 1}}, r"unknown section \[optimizer\]"),
 ])
 def test_a_bad_spec_is_refused_naming_the_entry_and_file(tmp_path, sections, message):

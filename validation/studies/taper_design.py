@@ -36,6 +36,7 @@ from scipy.optimize import differential_evolution
 
 from lumped import ParameterError, load_buffer, simulate_many
 from lumped.datafile import read_toml
+from lumped.integration import RTOL_RANGE
 from lumped.parameters import BufferParameters
 from lumped.plant import min_landing_mass_kg
 
@@ -117,7 +118,7 @@ def load_spec(path: str | Path, seed: int | None = None) -> TaperSpec:
         seed=entry.whole("search", "seed", 0, 0) if seed is None else _seed(seed),
         t_end_s=entry.number("model", "t_end_s", 0.0, strict=True,
                              value=raw.get("model", {}).get("t_end_s", DEFAULTS["t_end_s"])),
-        rtol=entry.optional_number("model", "rtol"),
+        rtol=entry.tolerance("model", "rtol"),
     )
     return spec
 
@@ -157,10 +158,14 @@ class _SpecReader:
             self._fail(section, key, f"a number {'>' if strict else '>='} {minimum:g}", value)
         return float(value)
 
-    def optional_number(self, section, key):
+    def tolerance(self, section, key):
+        """A relative tolerance within lumped.integration.RTOL_RANGE, or None when absent."""
         if key not in self.raw.get(section, {}):
             return None
-        return self.number(section, key, 0.0, strict=True)
+        value = self.number(section, key, 0.0, strict=True)
+        if not RTOL_RANGE[0] <= value <= RTOL_RANGE[1]:
+            self._fail(section, key, f"within [{RTOL_RANGE[0]:g}, {RTOL_RANGE[1]:g}]", value)
+        return value
 
     def whole(self, section, key, minimum, default=None):
         value = self._get(section, key, default)
