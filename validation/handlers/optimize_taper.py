@@ -19,9 +19,9 @@ from lumped.plant import bore_radius, build_plant
 
 from validation.io.outputs import check_output_folder, dumps, staged_directory
 from validation.report.plots.taper import taper_figure
-from validation.studies.taper_design import (TaperSearch, TaperSpec, compare, envelope_cases,
-                                             load_model, load_spec, population_size,
-                                             search_taper, stroke_limit_m)
+from validation.studies.taper_design import (TaperComparison, TaperSearch, TaperSpec, compare,
+                                             envelope_cases, load_model, load_spec,
+                                             population_size, search_taper, stroke_limit_m)
 
 FIGURE_SPEEDS_M_S = (3.0, 5.0)
 BORE_SAMPLES = 201
@@ -34,34 +34,13 @@ def run(args: argparse.Namespace) -> int:
         raise ParameterError(f"--jobs must be at least 1, got {args.jobs}")
     inputs = (args.spec, spec.params_path)
     check_output_folder(args.out, inputs)   # before the search, not after it
-    cases = envelope_cases(spec, buffer)
-    members = population_size(spec)
-    print(f"optimize-taper: {len(cases)} landings per taper ({spec.points}, v0 "
-          f"{spec.v0_range_m_s[0]:g}-{spec.v0_range_m_s[1]:g} m/s, mass "
-          f"{spec.mass_range_kg[0]:g}-{spec.mass_range_kg[1]:g} kg), {spec.knots} knots, "
-          f"differential evolution of {members} members over {spec.generations} generations "
-          f"(at most {members * (spec.generations + 1)} tapers), seed {spec.seed}, "
-          f"{args.jobs} job(s)", flush=True)
+    _print_plan(spec, len(envelope_cases(spec, buffer)), args.jobs)
     progress = not args.no_progress
     search = _search(buffer, spec, args.jobs, progress)
     with staged_directory(args.out, inputs) as tmp:
-        (tmp / "taper.toml").write_text(parameter_text(buffer, search, spec), encoding="utf-8")
-        optimised = load_buffer(tmp / "taper.toml")   # what simulate --params reads
-        _stage(f"both tapers over the {len(cases)} landings again", progress)
-        comparison = compare(buffer, optimised, spec)
-        table, summary = comparison.table(), comparison.summary()
-        table.to_csv(tmp / "comparison.csv", index=False)
-        summary.to_csv(tmp / "summary.csv", index=False)
-        bores = bore_table(buffer, optimised)
-        bores.to_csv(tmp / "bore.csv", index=False)
-        _knot_table(buffer, search).to_csv(tmp / "knots.csv", index=False)
-        search.trace.to_csv(tmp / "search.csv", index=False)
-        _stage("the figure's landings (" + ", ".join(f"{v:g}" for v in FIGURE_SPEEDS_M_S)
-               + " m/s, both tapers)", progress)
-        taper_figure(figure_histories(buffer, optimised, spec), bores,
-                     stroke_limit_m(buffer, spec), tmp / "taper.png")
-        (tmp / "summary.json").write_text(dumps(_summary_json(spec, search, summary)) + "\n")
-    _print_tables(table, summary)
+        comparison = write_outputs(tmp, buffer, search, spec, progress)
+    table = comparison.table()
+    _print_tables(table, comparison.summary())
     _warn_failed(table)
     rtol = "" if spec.rtol is None else f" --rtol {spec.rtol:g}"
     print(f"wrote {args.out} (taper.toml: hpbuffer simulate --params {args.out}/taper.toml"
@@ -72,6 +51,40 @@ def run(args: argparse.Namespace) -> int:
               file=sys.stderr)
         return 1
     return 0
+
+
+def _print_plan(spec: TaperSpec, landings: int, jobs: int) -> None:
+    members = population_size(spec)
+    print(f"optimize-taper: {landings} landings per taper ({spec.points}, v0 "
+          f"{spec.v0_range_m_s[0]:g}-{spec.v0_range_m_s[1]:g} m/s, mass "
+          f"{spec.mass_range_kg[0]:g}-{spec.mass_range_kg[1]:g} kg), {spec.knots} knots, "
+          f"differential evolution of {members} members over {spec.generations} generations "
+          f"(at most {members * (spec.generations + 1)} tapers), seed {spec.seed}, "
+          f"{jobs} job(s)", flush=True)
+
+
+def write_outputs(folder: Path, buffer, search: TaperSearch, spec: TaperSpec,
+                  progress: bool) -> TaperComparison:
+    """Write the parameter file, land both tapers again from it, write the tables, the
+    figure and summary.json into ``folder``; returns the comparison."""
+    (folder / "taper.toml").write_text(parameter_text(buffer, search, spec), encoding="utf-8")
+    optimised = load_buffer(folder / "taper.toml")   # what simulate --params reads
+    _stage(f"both tapers over the envelope's {len(envelope_cases(spec, buffer))} landings "
+           "again", progress)
+    comparison = compare(buffer, optimised, spec)
+    summary = comparison.summary()
+    comparison.table().to_csv(folder / "comparison.csv", index=False)
+    summary.to_csv(folder / "summary.csv", index=False)
+    bores = bore_table(buffer, optimised)
+    bores.to_csv(folder / "bore.csv", index=False)
+    _knot_table(buffer, search).to_csv(folder / "knots.csv", index=False)
+    search.trace.to_csv(folder / "search.csv", index=False)
+    _stage("the figure's landings (" + ", ".join(f"{v:g}" for v in FIGURE_SPEEDS_M_S)
+           + " m/s, both tapers)", progress)
+    taper_figure(figure_histories(buffer, optimised, spec), bores,
+                 stroke_limit_m(buffer, spec), folder / "taper.png")
+    (folder / "summary.json").write_text(dumps(_summary_json(spec, search, summary)) + "\n")
+    return comparison
 
 
 def _stage(text: str, progress: bool) -> None:
