@@ -115,7 +115,7 @@ def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = Non
                         calibration=calibration)
     if rtol is None:
         rtol = PHYSICAL_RTOL if plant.is_physical else DEFAULT_RTOL
-    _check_inputs(v0, t_end, method, rtol)
+    check_inputs(v0, t_end, method, rtol)
     v_start, vh_start, loss = touchdown(plant, float(v0))
     y0 = np.array([0.0, v_start, 0.0, vh_start, loss, *plant.initial_extra()])
     if method == "RK4":
@@ -128,14 +128,23 @@ def simulate(buffer: BufferParameters, v0: float = 3.0, mass: float | None = Non
         if locate_peaks:
             history = with_peaks(plant, history, segments)
     bottomed = "bottom_out" in events
-    if "max_stroke" not in events and not bottomed and not is_settled(plant, y[:, -1], False):
-        # (an overdamped landing creeps to rest without turning back: settled, no event)
-        raise ParameterError(
-            f"t_end = {t_end:g} s ends before the maximum stroke (the buffer still moves at "
-            f"{float(y[1, -1]):.3g} m/s at {float(t[-1]):.4g} s); the metrics need the whole "
-            "compression: raise t_end")
+    require_compression(plant, "max_stroke" in events, bottomed, y[:, -1], float(t[-1]), t_end)
     metrics = compute_metrics(plant, history, events, float(v0), bottomed)
     return LandingResult(history, metrics, events, method, bottomed, plant)
+
+
+def require_compression(plant: Plant, reached_max_stroke: bool, bottomed: bool, last_state,
+                        last_time_s: float, t_end: float) -> None:
+    """Raise ParameterError when the landing ended (at ``last_time_s``, in ``last_state``)
+    before its maximum stroke without bottoming out or settling: the metrics need the whole
+    compression (an overdamped landing creeps to rest without turning back: settled, no
+    event)."""
+    if reached_max_stroke or bottomed or is_settled(plant, last_state, False):
+        return
+    raise ParameterError(
+        f"t_end = {t_end:g} s ends before the maximum stroke (the buffer still moves at "
+        f"{float(last_state[1]):.3g} m/s at {last_time_s:.4g} s); the metrics need the whole "
+        "compression: raise t_end")
 
 
 RTOL_RANGE = (1e-10, 1e-2)
@@ -143,7 +152,7 @@ RTOL_RANGE = (1e-10, 1e-2)
 raises its floor and the solve may not end), looser than 1e-2 the metrics are not converged."""
 
 
-def _check_inputs(v0, t_end, method, rtol):
+def check_inputs(v0, t_end, method, rtol):
     for name, value in (("v0", v0), ("t_end", t_end), ("rtol", rtol)):
         if isinstance(value, bool) or not isinstance(value, (int, float)) \
                 or not math.isfinite(value) or value <= 0:
@@ -238,7 +247,7 @@ def _mode_events(plant: Plant, mode: str, evaluate):
     return {"spool_leaves_seat" if mode == SpoolMode.SEATED else "spool_leaves_top": lift}
 
 
-def _next_mode(plant: Plant, y: np.ndarray, event: str) -> tuple[str, np.ndarray]:
+def next_mode(plant: Plant, y: np.ndarray, event: str) -> tuple[str, np.ndarray]:
     """Mode after ``event`` and the state after the impact (if any)."""
     y = y.copy()
     if event in ("spool_seats", "spool_hits_top"):
@@ -250,7 +259,7 @@ def _next_mode(plant: Plant, y: np.ndarray, event: str) -> tuple[str, np.ndarray
     return SpoolMode.FREE, y
 
 
-def _initial_mode(plant: Plant, y0: np.ndarray) -> str:
+def initial_mode(plant: Plant, y0: np.ndarray) -> str:
     """Free when the oil's start lifts the spool (v_h > 0) or its seat does not hold it."""
     if y0[3] > 0.0:
         return SpoolMode.FREE
@@ -261,7 +270,7 @@ def _initial_mode(plant: Plant, y0: np.ndarray) -> str:
 def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
     evaluate = cached_network(plant)
     t_parts, y_parts, mode_parts, found, segments = [], [], [], {}, []
-    t0, y, mode = 0.0, np.asarray(y0, dtype=float), _initial_mode(plant, y0)
+    t0, y, mode = 0.0, np.asarray(y0, dtype=float), initial_mode(plant, y0)
     for _ in range(MAX_SEGMENTS):
         ending = _mode_events(plant, mode, evaluate)
         watched = _recorded_events(plant, evaluate, mode) | ending
@@ -292,7 +301,7 @@ def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
             break
         hit = next(name for name in ending if met[name])
         t0 = met[hit][-1].time_s
-        mode, y = _next_mode(plant, met[hit][-1].state, hit)
+        mode, y = next_mode(plant, met[hit][-1].state, hit)
     else:
         raise IntegrationError(f"spool contact chatters: more than {MAX_SEGMENTS} contact "
                                f"changes before t = {t0:.6g} s")
@@ -307,7 +316,7 @@ def _integrate_rk4(plant, y0, t_end):
     t = np.arange(steps + 1) * h
     y = np.empty((len(y0), steps + 1))
     y[:, 0] = y0
-    mode = _initial_mode(plant, y0)
+    mode = initial_mode(plant, y0)
     modes, found = [mode], {}
     for i in range(steps):
         f = rhs(plant, mode)
@@ -335,9 +344,9 @@ def _integrate_rk4(plant, y0, t_end):
 def _rk4_contact(plant, mode, y):
     if mode == SpoolMode.FREE:
         if y[2] <= 0.0:
-            return _next_mode(plant, y, "spool_seats")
+            return next_mode(plant, y, "spool_seats")
         if y[2] >= plant.spool_travel_m:
-            return _next_mode(plant, y, "spool_hits_top")
+            return next_mode(plant, y, "spool_hits_top")
         return mode, y
     if _contact_reaction(plant, y, mode) <= 0.0:
         return SpoolMode.FREE, y

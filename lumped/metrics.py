@@ -176,12 +176,22 @@ def efficiency(plant: Plant, events: dict[str, Event], history: pd.DataFrame, st
     quadrature of a sampled F(s) adds no error.
     """
     if "max_stroke" in events:
-        event = events["max_stroke"]
-        work = stored_energy_J(plant, event.state) + event.dissipated_J
+        work = compression_work_J(plant, events["max_stroke"])
     else:
         x = history["stroke_m"].to_numpy()
         work = float(np.trapezoid(history["force_N"].to_numpy(), x))
-    return work / (force_max_N * stroke_max_m)
+    return efficiency_of_work(work, stroke_max_m, force_max_N)
+
+
+def compression_work_J(plant: Plant, max_stroke: Event) -> float:
+    """The buffer's work over the compression, J: the stored energy at the maximum stroke
+    plus what the passages dissipated up to it (``max_stroke``: its event)."""
+    return stored_energy_J(plant, max_stroke.state) + max_stroke.dissipated_J
+
+
+def efficiency_of_work(work_J: float, stroke_max_m: float, force_max_N: float) -> float:
+    """Shock-absorber efficiency of the compression work ``work_J`` (J): W / (F_max s_max)."""
+    return work_J / (force_max_N * stroke_max_m)
 
 
 def efficiency_bound(plant: Plant, v0: float, stroke_max_m: float, force_max_N: float) -> float:

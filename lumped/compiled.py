@@ -1,0 +1,506 @@
+"""Many landings of the paper model integrated by one compiled loop (numba): the batched engine
+behind :func:`lumped.batch.simulate_many`.
+
+Each landing is integrated as :func:`lumped.integration.simulate` does it, segment by segment
+in the spool's contact modes, with the same events (the maximum stroke and the one-way valve's
+opening recorded, the end of stroke terminal, the spool's lift-off and its landing on a stop
+ending a segment with the same inelastic impact), but by an explicit Dormand-Prince 5(4) pair
+with scipy's step control (the tableau and dense output of :class:`scipy.integrate.RK45`),
+events located on its dense output, and the history's maxima kept as running maxima over the
+samples (every step's end, the events, both sides of every contact change) instead of a
+history table. The paper model is not stiff: RK45 and LSODA take about the same steps.
+
+One copy of each formula: the passages' kernels (:mod:`lumped.passages`) and the gas law
+(:mod:`lumped.gas`) are compiled from their own code (:func:`compiled`); the network, the
+bodies' equations and the impact, which the scalar code writes over a
+:class:`lumped.plant.Plant`, are re-expressed here over a parameter vector
+(:data:`PARAMETER_FIELDS`) and tested against the originals
+(tests/lumped/test_batch_engine.py).
+
+numba is imported with this module, which :mod:`lumped.batch` loads only when the compiled
+engine runs (``import lumped`` and ``hpbuffer --help`` stay cheap); the compiled code is cached
+on disk (numba's cache, next to this file) so that only the first run on a machine compiles.
+"""
+from __future__ import annotations
+
+import math
+import types
+
+import numba
+import numpy as np
+from scipy.integrate import RK45
+
+from lumped import gas, passages
+from lumped.plant import Plant
+
+PARAMETER_FIELDS = (
+    "mass_body_kg", "mass_spool_kg", "gravity_m_s2", "area_m2", "p0_Pa", "polytropic_index",
+    "column_m", "g_inner_m3_s_Pa", "g_damping_holes_m3_s_Pa", "r2_inner_Pa_s2_m6",
+    "g_spool_m3_s_Pa", "g_valve_m3_s_Pa", "annulus_factor", "spool_area_m2", "guide_radius_m",
+    "bore_large_m", "bore_small_m", "taper_m", "annulus_l0_m", "spring_N_m", "preload_m",
+    "spool_travel_m", "viscosity_Pa_s", "density_kg_m3", "stroke_end_m",
+    "damping_hole_diameter_m", "damping_hole_count", "flow_hole_diameter_m", "flow_hole_count",
+    "spool_hole_diameter_m", "spool_hole_count", "valve_hole_diameter_m", "valve_hole_count")
+"""The Plant fields of the parameter vector, in its order (SI)."""
+(MASS_BODY, MASS_SPOOL, GRAVITY, AREA, P0, POLY_N, COLUMN, G_INNER, G_DAMPING, R2_INNER,
+ G_SPOOL, G_VALVE, ANNULUS_FACTOR, SPOOL_AREA, GUIDE_RADIUS, BORE_LARGE, BORE_SMALL, TAPER,
+ ANNULUS_L0, SPRING, PRELOAD, TRAVEL, VISCOSITY, DENSITY, STROKE_END, D_DAMPING, N_DAMPING,
+ D_FLOW, N_FLOW, D_SPOOL, N_SPOOL, D_VALVE, N_VALVE) = range(len(PARAMETER_FIELDS))
+
+# Spool contact modes (lumped.dynamics.SpoolMode) as codes.
+SEATED, FREE, AT_TOP = 0, 1, 2
+MODE_NAMES = ("seated", "free", "at_top")
+
+# What one evaluation gives (:func:`evaluate`), by index.
+(ACC, SPOOL_ACC, DISSIPATION, P_LOWER, P_INNER, P_UPPER, Q_IN, Q_SPOOL, Q_ANNULUS, Q_VALVE,
+ Q_DAMPING, BORE, DRIVING, REACTION, WALL) = range(15)
+NET_SIZE = 15
+
+# What a landing's run gives (:func:`integrate_many`), by index: status, the last instant and
+# state, the first maximum stroke, the running maxima and quadratures of the samples.
+(STATUS, T_LAST, X_LAST, V_LAST, XH_LAST, VH_LAST, E_LAST, MODE_LAST, MS_FOUND, MS_T, MS_X,
+ MS_V, MS_XH, MS_VH, MS_E, FORCE_MAX, T_FORCE_MAX, P_GAS_MAX, P_LOWER_MAX, OVERLOAD_MAX,
+ SPOOL_TRAVEL_MAX, SPOOL_SPEED_MAX, RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE,
+ ENERGY_RESIDUAL, WORK, LAST_SAMPLE_X, LAST_SAMPLE_F, ENERGY0, STEPS, SAMPLES,
+ VALVE_FOUND, VALVE_T) = range(36)
+OUT_SIZE = 36
+REYNOLDS_OUT = (RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE)
+"""The Reynolds maxima in lumped.passages.PASSAGES' order."""
+
+# Status codes of a landing's run.
+RUNNING, REACHED_END, BOTTOMED_OUT, STEP_TOO_SMALL, CHATTERS, NOT_FINITE = 0, 1, 2, -1, -2, -3
+MAX_SEGMENTS = 5000
+MAX_STEPS = 10_000_000
+EVENT_TOLERANCE = 4.0 * np.finfo(float).eps     # brentq's xtol and rtol in solve_ivp's events
+EVENT_MAX_ITERATIONS = 200
+
+
+def compiled(function, **callees):
+    """``function`` compiled by numba from its own code, its named global callees replaced by
+    their compiled versions (the scalar kernels keep one copy of their formula)."""
+    scope = dict(function.__globals__)
+    scope.update(callees)
+    rebound = types.FunctionType(function.__code__, scope, function.__name__,
+                                 function.__defaults__, function.__closure__)
+    return numba.njit(cache=False)(rebound)
+
+
+_annulus_conductance = compiled(passages.annulus_conductance_kernel)
+_couette = compiled(passages.couette_flow_rate_kernel)
+_wall_force = compiled(passages.annulus_inner_wall_force_kernel)
+_disc_area = compiled(passages.disc_area_m2)
+_hole_reynolds = compiled(passages.hole_reynolds, disc_area_m2=_disc_area)
+_annulus_reynolds = compiled(passages.annulus_reynolds,
+                             annulus_flow_area_m2=compiled(passages.annulus_flow_area_m2))
+_column_pressure = compiled(gas.column_pressure,
+                            polytropic_pressure=compiled(gas.polytropic_pressure))
+_polytropic_energy = compiled(gas.polytropic_energy)
+
+_jit = numba.njit(cache=True)
+
+
+def parameter_vector(plant: Plant) -> np.ndarray:
+    """The plant's PARAMETER_FIELDS as one float array."""
+    return np.array([float(getattr(plant, name)) for name in PARAMETER_FIELDS])
+
+
+def supports(plant: Plant) -> str:
+    """'' when this engine integrates the plant, else why not (the physical model, an oil
+    inertance)."""
+    if plant.is_physical:
+        return "the physical model (orifice law, real gas, compressible oil)"
+    if plant.inertance_inner_kg_m4 != 0.0 or plant.annulus_inertance_factor != 0.0:
+        return "an oil inertance"
+    return ""
+
+
+@_jit
+def evaluate(p, x, v, xh, vh, mode, out):
+    """The network and the bodies' accelerations at one state in one contact mode into ``out``
+    (the indices ACC ...): lumped.network.laminar_network below the polytrope of
+    lumped.network.network, and lumped.dynamics.accelerations without an inertance."""
+    r_i = p[GUIDE_RADIUS]
+    s = min(max(x / p[TAPER], 0.0), 1.0)
+    r_o = p[BORE_LARGE] + (p[BORE_SMALL] - p[BORE_LARGE]) * s
+    p1 = _column_pressure(p[P0], p[COLUMN], x, p[POLY_N])
+    q_in = p[AREA] * v
+    dp_2n = q_in / p[G_INNER] + p[R2_INNER] * q_in * abs(q_in)
+    length = p[ANNULUS_L0] + max(xh, 0.0)
+    mu = p[VISCOSITY]
+    g_ann = _annulus_conductance(r_i, r_o, length, mu) / p[ANNULUS_FACTOR]
+    q_couette = _couette(r_i, r_o, vh)
+    driving = q_in - p[SPOOL_AREA] * vh - q_couette
+    g_valve = p[G_VALVE] if driving < 0.0 else 0.0
+    dp_n1 = driving / (p[G_SPOOL] + g_ann + g_valve)
+    q1 = p[G_SPOOL] * dp_n1
+    q4 = g_ann * dp_n1 + q_couette
+    q_valve = g_valve * dp_n1
+    wall = _wall_force(r_i, r_o, length, mu, dp_n1, vh)
+    p_inner = p1 + dp_n1
+    p_lower = p_inner + dp_2n
+    m, m_h, g = p[MASS_BODY], p[MASS_SPOOL], p[GRAVITY]
+    f_body = (m + m_h) * g - p_lower * p[AREA]
+    f_spool = ((p_inner - p1) * p[SPOOL_AREA] - m_h * g - p[SPRING] * (p[PRELOAD] + xh) + wall)
+    m11, m12, m22 = m + m_h, -m_h, m_h
+    if mode == FREE:
+        det = m11 * m22 - m12 * m12
+        a, ah, reaction = (m22 * f_body - m12 * f_spool) / det, (m11 * f_spool
+                                                                 - m12 * f_body) / det, 0.0
+    else:
+        a, ah = f_body / m11, 0.0
+        push = m12 * a - f_spool
+        reaction = push if mode == SEATED else -push
+    out[ACC], out[SPOOL_ACC] = a, ah
+    out[DISSIPATION] = dp_2n * q_in + dp_n1 * (q1 + q4 + q_valve) - wall * vh
+    out[P_LOWER], out[P_INNER], out[P_UPPER] = p_lower, p_inner, p1
+    out[Q_IN], out[Q_SPOOL], out[Q_ANNULUS], out[Q_VALVE] = q_in, q1, q4, q_valve
+    out[Q_DAMPING] = q_in * p[G_DAMPING] / p[G_INNER]
+    out[BORE], out[DRIVING], out[REACTION], out[WALL] = r_o, driving, reaction, wall
+
+
+@_jit
+def _rate(p, y, mode, net, dydt):
+    """dy/dt into ``dydt`` (lumped.dynamics.rhs), the evaluation into ``net``."""
+    if not y[0] < p[COLUMN]:     # keeps the power real; the end-of-stroke event stops it
+        dydt[0], dydt[1], dydt[2], dydt[3], dydt[4] = y[1], 0.0, y[3], 0.0, 0.0
+        return
+    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    dydt[0], dydt[1], dydt[2] = y[1], net[ACC], y[3]
+    dydt[3], dydt[4] = net[SPOOL_ACC], net[DISSIPATION]
+
+
+@_jit
+def mechanical_energy(p, x, v, xh, vh):
+    """lumped.energy.mechanical_energy without an inertance, J."""
+    m, m_h, g = p[MASS_BODY], p[MASS_SPOOL], p[GRAVITY]
+    kinetic = 0.5 * m * v * v + 0.5 * m_h * (v - vh) ** 2
+    potential = -(m + m_h) * g * x + m_h * g * xh
+    return kinetic + potential + 0.5 * p[SPRING] * (p[PRELOAD] + xh) ** 2
+
+
+@_jit
+def stored_energy(p, x):
+    """lumped.energy.gas_energy, J."""
+    volume0 = p[AREA] * p[COLUMN]
+    return _polytropic_energy(p[P0], volume0, p[AREA] * (p[COLUMN] - x), p[POLY_N])
+
+
+@_jit
+def impact(p, v, vh):
+    """lumped.dynamics.impact without an inertance: (new body velocity m/s, energy lost J)."""
+    m11, m12, m22 = p[MASS_BODY] + p[MASS_SPOOL], -p[MASS_SPOOL], p[MASS_SPOOL]
+    return v + m12 * vh / m11, 0.5 * (m22 - m12 * m12 / m11) * vh * vh
+
+
+@_jit
+def _sample(p, t, y, net, out):
+    """Fold one history sample (its evaluation ``net``) into the running maxima of ``out``."""
+    force = net[P_LOWER] * p[AREA]
+    if force > out[FORCE_MAX]:
+        out[FORCE_MAX], out[T_FORCE_MAX] = force, t
+    out[P_GAS_MAX] = max(out[P_GAS_MAX], net[P_UPPER])
+    out[P_LOWER_MAX] = max(out[P_LOWER_MAX], net[P_LOWER])
+    out[OVERLOAD_MAX] = max(out[OVERLOAD_MAX], 1.0 - net[ACC] / p[GRAVITY])
+    out[SPOOL_TRAVEL_MAX] = max(out[SPOOL_TRAVEL_MAX], y[2])
+    out[SPOOL_SPEED_MAX] = max(out[SPOOL_SPEED_MAX], abs(y[3]))
+    rho, mu = p[DENSITY], p[VISCOSITY]
+    q_flow_hole = net[Q_IN] - net[Q_DAMPING]
+    reynolds = (_hole_reynolds(net[Q_DAMPING], p[D_DAMPING], rho, mu, p[N_DAMPING]),
+                _hole_reynolds(q_flow_hole, p[D_FLOW], rho, mu, p[N_FLOW]),
+                _hole_reynolds(net[Q_SPOOL], p[D_SPOOL], rho, mu, p[N_SPOOL]),
+                _annulus_reynolds(net[Q_ANNULUS], p[GUIDE_RADIUS], net[BORE], rho, mu),
+                _hole_reynolds(net[Q_VALVE], p[D_VALVE], rho, mu, p[N_VALVE]))
+    for k in range(5):
+        out[REYNOLDS_OUT[k]] = max(out[REYNOLDS_OUT[k]], reynolds[k])
+    balance = (out[ENERGY0] - mechanical_energy(p, y[0], y[1], y[2], y[3])
+               - stored_energy(p, y[0]) - y[4])
+    out[ENERGY_RESIDUAL] = max(out[ENERGY_RESIDUAL], abs(balance))
+    if out[SAMPLES] > 0.0:     # trapezoid of F dx from the 2nd sample
+        out[WORK] += 0.5 * (force + out[LAST_SAMPLE_F]) * (y[0] - out[LAST_SAMPLE_X])
+    out[LAST_SAMPLE_X], out[LAST_SAMPLE_F] = y[0], force
+    out[SAMPLES] += 1.0
+
+
+@_jit
+def _sample_state(p, t, y, mode, net, out):
+    """Evaluate the network at ``y`` in ``mode`` and fold the sample into ``out``."""
+    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    _sample(p, t, y, net, out)
+
+
+# Events: 0 maximum stroke, 1 valve opens (recorded), 2 end of stroke (terminal); free: 3 the
+# spool seats, 4 it hits its top (terminal); on a stop: 5 it leaves (terminal).
+MAX_STROKE, VALVE_OPENS, BOTTOM_OUT, SEATS, HITS_TOP, LEAVES = range(6)
+EVENT_DIRECTIONS = np.array([-1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
+
+
+@_jit
+def _event_value(p, k, y, mode, net):
+    """Event ``k``'s function at ``y`` (``net``: its evaluation in ``mode``)."""
+    if k == MAX_STROKE:
+        return y[1]
+    if k == VALVE_OPENS:
+        return net[DRIVING] if mode == FREE else p[AREA] * y[1]
+    if k == BOTTOM_OUT:
+        return y[0] - p[STROKE_END]
+    if k == SEATS:
+        return y[2]
+    if k == HITS_TOP:
+        return y[2] - p[TRAVEL]
+    return net[REACTION]
+
+
+@_jit
+def _watched(k, mode):
+    if k <= BOTTOM_OUT:
+        return True
+    if mode == FREE:
+        return k == SEATS or k == HITS_TOP
+    return k == LEAVES
+
+
+@_jit
+def _dense(y_old, h, q, theta, y):
+    """The step's dense output (scipy's RkDenseOutput) at the fraction ``theta`` into ``y``."""
+    for i in range(5):
+        acc = 0.0
+        power = theta
+        for j in range(4):
+            acc += q[i, j] * power
+            power *= theta
+        y[i] = y_old[i] + h * acc
+
+
+@_jit
+def _event_at(p, k, mode, t_old, y_old, h, q, t, y, net):
+    """Event ``k``'s function at instant ``t`` of the step (state into ``y``)."""
+    _dense(y_old, h, q, (t - t_old) / h, y)
+    if k == VALVE_OPENS or k == LEAVES:
+        evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    return _event_value(p, k, y, mode, net)
+
+
+@_jit
+def _locate(p, k, mode, t_old, y_old, h, q, g_old, g_new, y, net):
+    """The root of event ``k`` inside the step (Illinois regula falsi, bisection safeguard, to
+    solve_ivp's brentq tolerance 4 eps)."""
+    a, b, fa, fb = t_old, t_old + h, g_old, g_new
+    side = 0
+    for _ in range(EVENT_MAX_ITERATIONS):
+        if fa == fb:
+            c = 0.5 * (a + b)
+        else:
+            c = b - fb * (b - a) / (fb - fa)
+            if not (min(a, b) < c < max(a, b)):
+                c = 0.5 * (a + b)
+        if abs(b - a) <= EVENT_TOLERANCE * (1.0 + abs(c)):
+            return c
+        fc = _event_at(p, k, mode, t_old, y_old, h, q, c, y, net)
+        if fc == 0.0:
+            return c
+        if (fc > 0.0) == (fb > 0.0):
+            b, fb = c, fc
+            if side == -1:
+                fa *= 0.5
+            side = -1
+        else:
+            a, fa = c, fc
+            if side == 1:
+                fb *= 0.5
+            side = 1
+    return 0.5 * (a + b)
+
+
+@_jit
+def _rms(values):
+    return math.sqrt(np.mean(values * values))
+
+
+@_jit
+def _initial_step(p, t0, y0, f0, mode, t_bound, max_step, rtol, atol, net):
+    """scipy.integrate's select_initial_step for order 4."""
+    scale = atol + np.abs(y0) * rtol
+    d0, d1 = _rms(y0 / scale), _rms(f0 / scale)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    interval = t_bound - t0
+    h0 = min(h0, interval)
+    y1 = y0 + h0 * f0
+    f1 = np.empty(5)
+    _rate(p, y1, mode, net, f1)
+    d2 = _rms((f1 - f0) / scale) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** 0.2
+    return min(100.0 * h0, h1, interval, max_step)
+
+
+@_jit
+def _next_mode(p, y, event, net):
+    """lumped.integration.next_mode: the mode after a terminal contact event and the state
+    after its impact (``y`` changed in place)."""
+    if event == SEATS or event == HITS_TOP:
+        y[2] = 0.0 if event == SEATS else p[TRAVEL]
+        y[1], loss = impact(p, y[1], y[3])
+        y[3] = 0.0
+        y[4] += loss
+        mode = SEATED if event == SEATS else AT_TOP
+        evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+        return mode if net[REACTION] > 0.0 else FREE
+    return FREE
+
+
+@_jit
+def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, c_tab, e_tab,
+                      p_tab, atol_scale, out):
+    """Integrate one landing from touchdown state ``y_start`` in ``mode`` to ``t_end`` (s) and
+    fill ``out`` (the indices STATUS ...)."""
+    out[:] = 0.0
+    out[FORCE_MAX] = -np.inf
+    for i in (P_GAS_MAX, P_LOWER_MAX, OVERLOAD_MAX, SPOOL_TRAVEL_MAX, SPOOL_SPEED_MAX):
+        out[i] = -np.inf
+    atol = rtol * atol_scale
+    y = y_start.copy()
+    out[ENERGY0] = mechanical_energy(p, 0.0, y[1], y[2], 0.0)
+    net = np.empty(NET_SIZE)
+    scratch = np.empty(NET_SIZE)
+    k = np.empty((7, 5))
+    y_new, y_event, f = np.empty(5), np.empty(5), np.empty(5)
+    q = np.empty((5, 4))
+    g_old, g_new, roots = np.empty(6), np.empty(6), np.empty(6)
+    t = 0.0
+    status = RUNNING
+    for _segment in range(MAX_SEGMENTS):
+        _sample_state(p, t, y, mode, net, out)
+        _rate(p, y, mode, net, f)
+        for e in range(6):
+            g_old[e] = _event_value(p, e, y, mode, net)
+        h_abs = _initial_step(p, t, y, f, mode, t_end, max_step, rtol, atol, scratch)
+        ended = -1
+        while status == RUNNING:
+            min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+            h_abs = min(h_abs, max_step)
+            h_abs = max(h_abs, min_step)
+            rejected = False
+            while True:
+                if h_abs < min_step:
+                    status = STEP_TOO_SMALL
+                    break
+                t_new = min(t + h_abs, t_end)
+                h = t_new - t
+                k[0] = f
+                for s in range(1, 6):
+                    for i in range(5):
+                        acc = 0.0
+                        for j in range(s):
+                            acc += a_tab[s, j] * k[j, i]
+                        y_new[i] = y[i] + h * acc
+                    _rate(p, y_new, mode, net, k[s])
+                for i in range(5):
+                    acc = 0.0
+                    for j in range(6):
+                        acc += b_tab[j] * k[j, i]
+                    y_new[i] = y[i] + h * acc
+                _rate(p, y_new, mode, net, k[6])
+                norm = 0.0
+                for i in range(5):
+                    err = 0.0
+                    for j in range(7):
+                        err += e_tab[j] * k[j, i]
+                    scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
+                    norm += (h * err / scale) ** 2
+                norm = math.sqrt(norm / 5.0)
+                if norm < 1.0:
+                    factor = 10.0 if norm == 0.0 else min(10.0, 0.9 * norm ** -0.2)
+                    if rejected:
+                        factor = min(1.0, factor)
+                    h_abs *= factor
+                    break
+                h_abs *= max(0.2, 0.9 * norm ** -0.2)
+                rejected = True
+            if status != RUNNING:
+                break
+            out[STEPS] += 1.0
+            for i in range(5):
+                if not math.isfinite(y_new[i]):
+                    status = NOT_FINITE
+            if status != RUNNING:
+                break
+            # dense output of the step: Q = K^T P
+            for i in range(5):
+                for j in range(4):
+                    acc = 0.0
+                    for s in range(7):
+                        acc += k[s, i] * p_tab[s, j]
+                    q[i, j] = acc
+            # the events whose functions changed sign over the step (solve_ivp's rule)
+            first_terminal, t_terminal = -1, np.inf
+            for e in range(6):
+                g_new[e] = _event_value(p, e, y_new, mode, net)
+                roots[e] = np.nan
+                if not _watched(e, mode):
+                    continue
+                up = g_old[e] <= 0.0 and g_new[e] >= 0.0
+                down = g_old[e] >= 0.0 and g_new[e] <= 0.0
+                if (EVENT_DIRECTIONS[e] > 0.0 and up) or (EVENT_DIRECTIONS[e] < 0.0 and down):
+                    roots[e] = _locate(p, e, mode, t, y, h, q, g_old[e], g_new[e], y_event,
+                                       scratch)
+                    if e >= BOTTOM_OUT and roots[e] < t_terminal:
+                        first_terminal, t_terminal = e, roots[e]
+            for e in range(2):      # recorded events up to the first terminal one
+                if math.isnan(roots[e]) or roots[e] > t_terminal:
+                    continue
+                _dense(y, h, q, (roots[e] - t) / h, y_event)
+                if e == MAX_STROKE and out[MS_FOUND] == 0.0:
+                    out[MS_FOUND], out[MS_T] = 1.0, roots[e]
+                    for i in range(5):
+                        out[MS_X + i] = y_event[i]
+                if e == VALVE_OPENS and out[VALVE_FOUND] == 0.0:
+                    out[VALVE_FOUND], out[VALVE_T] = 1.0, roots[e]
+                _sample_state(p, roots[e], y_event, mode, scratch, out)
+            if first_terminal >= 0:
+                _dense(y, h, q, (t_terminal - t) / h, y)
+                t = t_terminal
+                _sample_state(p, t, y, mode, net, out)
+                ended = first_terminal
+                if ended == BOTTOM_OUT:
+                    status = BOTTOMED_OUT
+                break
+            _sample(p, t_new, y_new, net, out)
+            t = t_new
+            y[:] = y_new
+            f[:] = k[6]
+            g_old[:] = g_new
+            if t >= t_end:
+                status = REACHED_END
+            if out[STEPS] > MAX_STEPS:
+                status = STEP_TOO_SMALL
+        if status != RUNNING:
+            break
+        mode = _next_mode(p, y, ended, scratch)
+    else:
+        status = CHATTERS
+    out[STATUS], out[T_LAST], out[MODE_LAST] = status, t, mode
+    for i in range(5):
+        out[X_LAST + i] = y[i]
+
+
+@_jit
+def integrate_many(params, y_start, modes, t_end, rtol, max_step, a_tab, b_tab, c_tab, e_tab,
+                   p_tab, atol_scale):
+    """Every landing of the batch (one row of ``params`` and ``y_start`` each); the OUT_SIZE
+    results of each, one row per landing."""
+    n = params.shape[0]
+    out = np.empty((n, OUT_SIZE))
+    for i in range(n):
+        integrate_landing(params[i], y_start[i], modes[i], t_end[i], rtol[i], max_step[i],
+                          a_tab, b_tab, c_tab, e_tab, p_tab, atol_scale, out[i])
+    return out
+
+
+def tableau() -> tuple[np.ndarray, ...]:
+    """Dormand-Prince 5(4) as scipy's RK45 holds it: A (6 x 6, padded), B, C, E, P."""
+    a = np.zeros((6, 6))
+    a[:, :5] = RK45.A
+    return (a, np.asarray(RK45.B, float), np.asarray(RK45.C, float), np.asarray(RK45.E, float),
+            np.asarray(RK45.P, float))
