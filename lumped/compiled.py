@@ -61,9 +61,8 @@ NET_SIZE = 15
 (STATUS, T_LAST, X_LAST, V_LAST, XH_LAST, VH_LAST, E_LAST, MODE_LAST, MS_FOUND, MS_T, MS_X,
  MS_V, MS_XH, MS_VH, MS_E, FORCE_MAX, T_FORCE_MAX, P_GAS_MAX, P_LOWER_MAX, OVERLOAD_MAX,
  SPOOL_TRAVEL_MAX, SPOOL_SPEED_MAX, RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE,
- ENERGY_RESIDUAL, WORK, LAST_SAMPLE_X, LAST_SAMPLE_F, ENERGY0, STEPS, SAMPLES,
- VALVE_FOUND, VALVE_T) = range(36)
-OUT_SIZE = 36
+ ENERGY_RESIDUAL, WORK, ENERGY0, STEPS, SAMPLES, VALVE_FOUND, VALVE_T) = range(34)
+OUT_SIZE = 34
 REYNOLDS_OUT = (RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE)
 """The Reynolds maxima in lumped.passages.PASSAGES' order."""
 
@@ -215,9 +214,6 @@ def _sample(p, t, y, net, out):
     balance = (out[ENERGY0] - mechanical_energy(p, y[0], y[1], y[2], y[3])
                - stored_energy(p, y[0]) - y[4])
     out[ENERGY_RESIDUAL] = max(out[ENERGY_RESIDUAL], abs(balance))
-    if out[SAMPLES] > 0.0:     # trapezoid of F dx from the 2nd sample
-        out[WORK] += 0.5 * (force + out[LAST_SAMPLE_F]) * (y[0] - out[LAST_SAMPLE_X])
-    out[LAST_SAMPLE_X], out[LAST_SAMPLE_F] = y[0], force
     out[SAMPLES] += 1.0
 
 
@@ -311,6 +307,109 @@ def _locate(p, k, mode, t_old, y_old, h, q, g_old, g_new, y, net):
     return 0.5 * (a + b)
 
 
+# Peaks located between the samples: those of lumped.events.PEAK_COLUMNS (the force, the
+# overload, the spool's travel and |speed|) and the Reynolds numbers of the spool holes and the
+# one-way valve (their flows spike at the spool's contacts and the valve's opening, which an
+# explicit step at rtol 1e-6 samples 2 % low).
+PEAK_COUNT = 6
+PEAK_WINDOW = 1e-2
+"""A step whose end sample lies within this fraction of a peak column's running maximum is
+searched for an interior peak (the reference searches the two steps beside its largest
+sample)."""
+PEAK_TIME_TOL_S = 1e-8       # lumped.events.PEAK_TIME_TOL_S
+GOLDEN = 0.5 * (3.0 - math.sqrt(5.0))
+
+
+@_jit
+def _peak_value(p, c, y, mode, net):
+    """Peak column ``c``'s value at ``y`` (``net`` filled when it needs the network)."""
+    if c == 2:
+        return y[2]
+    if c == 3:
+        return abs(y[3])
+    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    if c == 0:
+        return net[P_LOWER] * p[AREA]
+    if c == 1:
+        return 1.0 - net[ACC] / p[GRAVITY]
+    rho, mu = p[DENSITY], p[VISCOSITY]
+    if c == 4:
+        return _hole_reynolds(net[Q_SPOOL], p[D_SPOOL], rho, mu, p[N_SPOOL])
+    return _hole_reynolds(net[Q_VALVE], p[D_VALVE], rho, mu, p[N_VALVE])
+
+
+@_jit
+def _peak_in_step(p, c, mode, t_old, y_old, h, q, theta_end, y, net):
+    """The largest value of peak column ``c`` over the step's fraction [0, theta_end] by
+    golden-section search on the dense output (to PEAK_TIME_TOL_S); returns (theta, value)."""
+    lo, hi = 0.0, theta_end
+    tol = PEAK_TIME_TOL_S / h
+    x1 = lo + GOLDEN * (hi - lo)
+    x2 = hi - GOLDEN * (hi - lo)
+    _dense(y_old, h, q, x1, y)
+    f1 = _peak_value(p, c, y, mode, net)
+    _dense(y_old, h, q, x2, y)
+    f2 = _peak_value(p, c, y, mode, net)
+    for _ in range(200):
+        if hi - lo <= tol:
+            break
+        if f1 >= f2:
+            hi, x2, f2 = x2, x1, f1
+            x1 = lo + GOLDEN * (hi - lo)
+            _dense(y_old, h, q, x1, y)
+            f1 = _peak_value(p, c, y, mode, net)
+        else:
+            lo, x1, f1 = x1, x2, f2
+            x2 = hi - GOLDEN * (hi - lo)
+            _dense(y_old, h, q, x2, y)
+            f2 = _peak_value(p, c, y, mode, net)
+    return (x1, f1) if f1 >= f2 else (x2, f2)
+
+
+PEAK_OUT = (FORCE_MAX, OVERLOAD_MAX, SPOOL_TRAVEL_MAX, SPOOL_SPEED_MAX, RE_SPOOL, RE_VALVE)
+
+
+@_jit
+def _locate_peaks(p, mode, t_old, y_old, h, q, theta_end, start, end, out, y, net):
+    """Search the step (to ``theta_end``) for an interior peak of each peak column whose end
+    values ``start``, ``end`` lie near its running maximum; fold a peak that beats both ends
+    into the samples."""
+    for c in range(PEAK_COUNT):
+        if (c == 2 or c == 3) and mode != FREE:
+            continue            # on a stop the spool's travel and speed are constant
+        best = out[PEAK_OUT[c]]
+        ends = max(start[c], end[c])
+        if ends < best - PEAK_WINDOW * abs(best):
+            continue
+        theta, value = _peak_in_step(p, c, mode, t_old, y_old, h, q, theta_end, y, net)
+        if value > ends:
+            _dense(y_old, h, q, theta, y)
+            _sample_state(p, t_old + theta * h, y, mode, net, out)
+
+
+@_jit
+def _peak_values(p, y, mode, net, values):
+    """The peak columns' values at ``y`` from its evaluation ``net``."""
+    values[0] = net[P_LOWER] * p[AREA]
+    values[1] = 1.0 - net[ACC] / p[GRAVITY]
+    values[2] = y[2]
+    values[3] = abs(y[3])
+    rho, mu = p[DENSITY], p[VISCOSITY]
+    values[4] = _hole_reynolds(net[Q_SPOOL], p[D_SPOOL], rho, mu, p[N_SPOOL])
+    values[5] = _hole_reynolds(net[Q_VALVE], p[D_VALVE], rho, mu, p[N_VALVE])
+
+
+@_jit
+def _step_work(p, mode, y_old, h, q, theta_end, force_start, force_end, v_end, y, net):
+    """The buffer's work F v dt over the step's fraction [0, theta_end], J (Simpson's rule on
+    the dense output: the integral of F dx whose trapezoid over the samples the reference takes
+    where a landing has no maximum stroke)."""
+    _dense(y_old, h, q, 0.5 * theta_end, y)
+    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    middle = net[P_LOWER] * p[AREA] * y[1]
+    return theta_end * h / 6.0 * (force_start * y_old[1] + 4.0 * middle + force_end * v_end)
+
+
 @_jit
 def _rms(values):
     return math.sqrt(np.mean(values * values))
@@ -368,11 +467,13 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, c_t
     y_new, y_event, f = np.empty(5), np.empty(5), np.empty(5)
     q = np.empty((5, 4))
     g_old, g_new, roots = np.empty(6), np.empty(6), np.empty(6)
+    start, end = np.empty(PEAK_COUNT), np.empty(PEAK_COUNT)
     t = 0.0
     status = RUNNING
     for _segment in range(MAX_SEGMENTS):
         _sample_state(p, t, y, mode, net, out)
         _rate(p, y, mode, net, f)
+        _peak_values(p, y, mode, net, start)
         for e in range(6):
             g_old[e] = _event_value(p, e, y, mode, net)
         h_abs = _initial_step(p, t, y, f, mode, t_end, max_step, rtol, atol, scratch)
@@ -459,14 +560,27 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, c_t
                     out[VALVE_FOUND], out[VALVE_T] = 1.0, roots[e]
                 _sample_state(p, roots[e], y_event, mode, scratch, out)
             if first_terminal >= 0:
-                _dense(y, h, q, (t_terminal - t) / h, y)
+                theta_end = (t_terminal - t) / h
+                _dense(y, h, q, theta_end, y_new)
+                evaluate(p, y_new[0], y_new[1], y_new[2], y_new[3], mode, net)
+                _peak_values(p, y_new, mode, net, end)
+                _locate_peaks(p, mode, t, y, h, q, theta_end, start, end, out, y_event,
+                              scratch)
+                out[WORK] += _step_work(p, mode, y, h, q, theta_end, start[0], end[0],
+                                        y_new[1], y_event, scratch)
                 t = t_terminal
+                y[:] = y_new
                 _sample_state(p, t, y, mode, net, out)
                 ended = first_terminal
                 if ended == BOTTOM_OUT:
                     status = BOTTOMED_OUT
                 break
+            _peak_values(p, y_new, mode, net, end)
+            _locate_peaks(p, mode, t, y, h, q, 1.0, start, end, out, y_event, scratch)
+            out[WORK] += _step_work(p, mode, y, h, q, 1.0, start[0], end[0], y_new[1], y_event,
+                                    scratch)
             _sample(p, t_new, y_new, net, out)
+            start[:] = end
             t = t_new
             y[:] = y_new
             f[:] = k[6]
