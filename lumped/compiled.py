@@ -277,10 +277,10 @@ def _event_at(p, k, mode, t_old, y_old, h, q, t, y, net):
 
 
 @_jit
-def _locate(p, k, mode, t_old, y_old, h, q, g_old, g_new, y, net):
-    """The root of event ``k`` inside the step (Illinois regula falsi, bisection safeguard, to
-    solve_ivp's brentq tolerance 4 eps)."""
-    a, b, fa, fb = t_old, t_old + h, g_old, g_new
+def _locate(p, k, mode, t_old, y_old, h, q, a, b, fa, fb, y, net):
+    """The root of event ``k`` between the step's instants ``a`` and ``b`` where its function
+    is ``fa`` and ``fb`` (Illinois regula falsi, bisection safeguard, to solve_ivp's brentq
+    tolerance 4 eps)."""
     side = 0
     for _ in range(EVENT_MAX_ITERATIONS):
         if fa == fb:
@@ -544,10 +544,20 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, c_t
                 up = g_old[e] <= 0.0 and g_new[e] >= 0.0
                 down = g_old[e] >= 0.0 and g_new[e] <= 0.0
                 if (EVENT_DIRECTIONS[e] > 0.0 and up) or (EVENT_DIRECTIONS[e] < 0.0 and down):
-                    roots[e] = _locate(p, e, mode, t, y, h, q, g_old[e], g_new[e], y_event,
-                                       scratch)
-                    if e >= BOTTOM_OUT and roots[e] < t_terminal:
-                        first_terminal, t_terminal = e, roots[e]
+                    roots[e] = _locate(p, e, mode, t, y, h, q, t, t_new, g_old[e], g_new[e],
+                                       y_event, scratch)
+            if not math.isnan(roots[MAX_STROKE]) and math.isnan(roots[BOTTOM_OUT]):
+                # the stroke may pass the end and turn back inside one step: no sign change of
+                # the end's event at the step's ends, but the maximum stroke lies beyond it
+                _dense(y, h, q, (roots[MAX_STROKE] - t) / h, y_event)
+                g_turn = _event_value(p, BOTTOM_OUT, y_event, mode, scratch)
+                if g_turn >= 0.0 and g_old[BOTTOM_OUT] <= 0.0:
+                    roots[BOTTOM_OUT] = _locate(p, BOTTOM_OUT, mode, t, y, h, q, t,
+                                                roots[MAX_STROKE], g_old[BOTTOM_OUT], g_turn,
+                                                y_event, scratch)
+            for e in range(BOTTOM_OUT, 6):
+                if not math.isnan(roots[e]) and roots[e] < t_terminal:
+                    first_terminal, t_terminal = e, roots[e]
             for e in range(2):      # recorded events up to the first terminal one
                 if math.isnan(roots[e]) or roots[e] > t_terminal:
                     continue

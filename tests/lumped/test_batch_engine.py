@@ -1,0 +1,197 @@
+"""The compiled batched engine of simulate_many (lumped.compiled) against the scalar code it
+re-expresses and against one lumped.simulate per landing (the reference path).
+
+Agreement within 0.1 % on a seeded random design of landings (v0, mass, damper): every metric
+of LandingMetrics except three, which are checked otherwise:
+
+* the Reynolds maxima of the spool holes and the one-way valve: their flows spike at the
+  spool's contacts and the valve's opening, which the reference samples at its steps without
+  locating the peak (the reference at its default rtol 1e-6 differs from itself at 1e-9 by
+  0.55-0.59 % there; the compiled engine locates them and agrees with the reference at 1e-9
+  to 0.25 %): checked against the reference at rtol 1e-9 within 0.5 %;
+* the efficiency of a landing that bottoms out: the reference integrates its work by the
+  trapezoid of its own samples (no maximum stroke to take the stored energy at), 1e-3 from
+  itself at rtol 1e-9; the compiled engine by Simpson's rule per step: checked against the
+  reference at rtol 1e-9 within 0.1 %;
+* final_speed_m_s, the speed left at t_end (um/s and less, a decaying oscillation): checked
+  absolutely, within 0.1 % of the touchdown speed;
+* energy_residual, the integrator's own energy error (1e-8 to 2e-5 of the landing energy in
+  either engine at rtol 1e-6): checked against the reference's, the largest over the design no
+  larger.
+"""
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import lumped
+from lumped import compiled
+from lumped.batch import ERROR_COLUMN, prepare_compiled, simulate_many
+from lumped.dynamics import SpoolMode, accelerations, impact
+from lumped.energy import gas_energy, mechanical_energy
+from lumped.network import network
+from lumped.plant import build_plant
+
+AGREEMENT = 1e-3
+ROUND_OFF = 1e-9
+"""The compiled and the scalar formulas differ by round-off amplified where terms cancel (the
+driving flow, the spool's force balance: 1e-11 seen); a wrong re-expression differs by O(1)."""
+OWN_CHECKS = ("reynolds_max_spool_holes", "reynolds_max_one_way_valve", "final_speed_m_s",
+              "energy_residual")
+MODES = {compiled.SEATED: SpoolMode.SEATED, compiled.FREE: SpoolMode.FREE,
+         compiled.AT_TOP: SpoolMode.AT_TOP}
+
+
+@pytest.fixture(scope="module")
+def buffer():
+    return lumped.load_buffer()
+
+
+def random_cases(buffer, count: int, seed: int) -> pd.DataFrame:
+    """A seeded design: v0 uniform 1-6 m/s, mass uniform over the paper's 25 t +- 40 %, the
+    variable damper or the fixed one (Table 2's first diameter)."""
+    rng = np.random.default_rng(seed)
+    mass = buffer.vehicle.vehicle_mass_kg
+    return pd.DataFrame({"v0": rng.uniform(1.0, 6.0, count),
+                         "mass": rng.uniform(0.6 * mass, 1.4 * mass, count),
+                         "damper": rng.choice(["variable", "fixed"], count, p=[0.8, 0.2])})
+
+
+def relative(a: pd.Series, b: pd.Series) -> pd.Series:
+    return ((a - b).abs() / b.abs()).where(b != 0.0, (a - b).abs())
+
+
+def assert_agree(fast: pd.DataFrame, ref: pd.DataFrame, cases: pd.DataFrame) -> None:
+    assert list(fast.columns) == list(ref.columns)
+    assert (fast[ERROR_COLUMN] == ref[ERROR_COLUMN]).all()
+    for flag in ("bottomed_out", "settled"):
+        assert (fast[flag] == ref[flag]).all(), flag
+    for column in ref.columns:
+        if ref[column].dtype.kind != "f" or column in OWN_CHECKS:
+            continue
+        assert (fast[column].isna() == ref[column].isna()).all(), column
+        rows = ~ref["bottomed_out"] if column == "efficiency" else slice(None)
+        worst = relative(fast[column][rows], ref[column][rows]).max()
+        assert worst <= AGREEMENT, f"{column}: {worst:.3g}"
+    assert ((fast["final_speed_m_s"] - ref["final_speed_m_s"]).abs()
+            <= AGREEMENT * cases["v0"]).all()
+    assert fast["energy_residual"].max() <= ref["energy_residual"].max()
+
+
+def test_compiled_network_matches_the_scalar_network(buffer):
+    """lumped.compiled.evaluate re-expresses network + accelerations: equal to round-off at
+    random states in every contact mode, both dampers, and a calibration's factors."""
+    rng = np.random.default_rng(7)
+    plants = [build_plant(buffer), build_plant(buffer, mass_kg=18000.0, damper="fixed")]
+    out = np.empty(compiled.NET_SIZE)
+    for plant in plants:
+        params = compiled.parameter_vector(plant)
+        for _ in range(200):
+            x, v = rng.uniform(0.0, 0.21), rng.uniform(-3.0, 6.0)
+            xh, vh = rng.uniform(0.0, plant.spool_travel_m), rng.uniform(-2.0, 2.0)
+            for code, mode in MODES.items():
+                compiled.evaluate(params, x, v, xh, vh, code, out)
+                acc = accelerations(plant, x, v, xh, vh, mode)
+                net = network(plant, x, v, xh, vh)
+                expected = {compiled.ACC: acc.acceleration_m_s2,
+                            compiled.SPOOL_ACC: acc.spool_acceleration_m_s2,
+                            compiled.REACTION: acc.stop_reaction_N,
+                            compiled.DISSIPATION: net.dissipation_W,
+                            compiled.P_LOWER: net.p_lower_Pa, compiled.P_INNER: net.p_inner_Pa,
+                            compiled.P_UPPER: net.p_upper_Pa,
+                            compiled.Q_IN: net.q_displaced_m3_s,
+                            compiled.Q_SPOOL: net.q_spool_holes_m3_s,
+                            compiled.Q_ANNULUS: net.q_annulus_m3_s,
+                            compiled.Q_VALVE: net.q_one_way_valve_m3_s,
+                            compiled.Q_DAMPING: net.q_inner_holes_m3_s,
+                            compiled.BORE: net.bore_radius_m,
+                            compiled.DRIVING: net.driving_flow_m3_s,
+                            compiled.WALL: net.spool_wall_force_N}
+                force = abs(net.p_lower_Pa) * plant.area_m2   # the terms that cancel, N
+                cancelling = {compiled.REACTION: force,
+                              compiled.ACC: force / plant.mass_spool_kg,
+                              compiled.SPOOL_ACC: force / plant.mass_spool_kg}
+                for index, value in expected.items():
+                    assert out[index] == pytest.approx(
+                        value, rel=ROUND_OFF, abs=ROUND_OFF * cancelling.get(index, 0.0)), index
+
+
+def test_compiled_energies_and_impact_match_the_scalar_ones(buffer):
+    rng = np.random.default_rng(8)
+    plant = build_plant(buffer, mass_kg=30000.0)
+    params = compiled.parameter_vector(plant)
+    for _ in range(100):
+        x, v = rng.uniform(0.0, 0.21), rng.uniform(-3.0, 6.0)
+        xh, vh = rng.uniform(0.0, plant.spool_travel_m), rng.uniform(-2.0, 2.0)
+        assert compiled.mechanical_energy(params, x, v, xh, vh) == pytest.approx(
+            mechanical_energy(plant, x, v, xh, vh), rel=ROUND_OFF)
+        assert compiled.stored_energy(params, x) == pytest.approx(gas_energy(plant, x),
+                                                                  rel=ROUND_OFF)
+        assert compiled.impact(params, v, vh) == pytest.approx(impact(plant, x, v, xh, vh),
+                                                               rel=ROUND_OFF)
+
+
+def test_compiled_landings_agree_with_simulate(buffer):
+    """20 random landings (the fast tier's share of the 200 of the slow test)."""
+    cases = random_cases(buffer, 20, seed=15)
+    assert_agree(simulate_many(buffer, cases, engine="compiled"),
+                 simulate_many(buffer, cases, engine="reference"), cases)
+
+
+@pytest.mark.slow
+def test_200_random_landings_agree_with_simulate(buffer):
+    """Issue 15, acceptance 1: 200 seeded random landings within 0.1 % of lumped.simulate."""
+    cases = random_cases(buffer, 200, seed=2015)
+    fast = simulate_many(buffer, cases, engine="compiled")
+    ref = simulate_many(buffer, cases, engine="reference")
+    assert fast["bottomed_out"].any() and not fast["bottomed_out"].all()   # both kinds met
+    assert_agree(fast, ref, cases)
+
+
+def test_what_the_reference_samples_against_the_converged_reference(buffer):
+    """The spool holes' and the valve's Re maxima against the reference at rtol 1e-9 (where its
+    sampling of their spikes has converged to 0.25 %) within 0.5 %, and the efficiency of the
+    landings that bottom out within 0.1 %."""
+    cases = random_cases(buffer, 8, seed=16)
+    cases["v0"] = np.linspace(2.0, 6.0, len(cases))       # the faster ones bottom out
+    fast = simulate_many(buffer, cases, engine="compiled")
+    ref = simulate_many(buffer, cases.assign(rtol=1e-9), engine="reference")
+    for column in ("reynolds_max_spool_holes", "reynolds_max_one_way_valve"):
+        assert relative(fast[column], ref[column]).max() <= 5e-3, column
+    bottomed = ref["bottomed_out"]
+    assert bottomed.any() and (fast["bottomed_out"] == bottomed).all()
+    assert relative(fast["efficiency"][bottomed], ref["efficiency"][bottomed]).max() <= AGREEMENT
+
+
+def test_bad_rows_get_the_reference_error(buffer):
+    """A row simulate rejects keeps its row with the same message; the others are computed."""
+    cases = pd.DataFrame({"v0": [3.0, -1.0, 3.0, 3.0], "mass": [25000.0, 25000.0, 100.0,
+                                                                 math.nan],
+                          "t_end": [2.0, 2.0, 2.0, 0.05]})
+    fast = simulate_many(buffer, cases, engine="compiled")
+    ref = simulate_many(buffer, cases, engine="reference")
+    assert (fast[ERROR_COLUMN] == ref[ERROR_COLUMN]).all()
+    assert fast[ERROR_COLUMN].iloc[0] == ""
+    assert "v0" in fast[ERROR_COLUMN].iloc[1] and "mass" in fast[ERROR_COLUMN].iloc[2]
+    assert "t_end" in fast[ERROR_COLUMN].iloc[3]
+    assert fast["stroke_max_m"].iloc[0] == pytest.approx(ref["stroke_max_m"].iloc[0], rel=1e-5)
+    with pytest.raises(lumped.ParameterError, match="v0"):
+        simulate_many(buffer, cases, keep_errors=False, engine="compiled")
+
+
+def test_rows_the_compiled_engine_does_not_take(buffer):
+    """The physical model, RK4, locate_peaks=False: 'auto' runs them by the reference path,
+    'compiled' refuses them naming the row; an unknown engine is refused."""
+    physical = lumped.load_buffer(lumped.DEFAULT_BUFFER_PATH.with_name("buffer_physical.toml"))
+    assert "physical" in prepare_compiled(physical, {"v0": 3.0})
+    assert "RK4" in prepare_compiled(buffer, {"method": "RK4"})
+    assert "locate_peaks" in prepare_compiled(buffer, {"locate_peaks": False})
+    cases = pd.DataFrame({"v0": [3.0, 3.0], "method": ["LSODA", "RK4"]}, index=[10, 11])
+    with pytest.raises(lumped.ParameterError, match="row 11"):
+        simulate_many(buffer, cases, engine="compiled")
+    auto = simulate_many(buffer, cases)
+    rk4 = lumped.simulate(buffer, v0=3.0, method="RK4").metrics
+    assert auto.loc[11, "stroke_max_m"] == rk4.stroke_max_m
+    with pytest.raises(lumped.ParameterError, match="engine"):
+        simulate_many(buffer, cases, engine="gpu")
