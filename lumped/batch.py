@@ -119,7 +119,7 @@ def simulate_many(buffer: BufferParameters, cases: pd.DataFrame,
             continue
         if isinstance(prepared, str):
             if engine == "compiled":
-                raise ParameterError(f"cases row {cases.index[i]!r}: the compiled engine does "
+                raise ParameterError(f"cases row {cases.index[i]}: the compiled engine does "
                                      f"not integrate {prepared}; use engine='auto'")
             continue
         batch.append((i, prepared))

@@ -188,7 +188,7 @@ def test_rows_the_compiled_engine_does_not_take(buffer):
     assert "RK4" in prepare_compiled(buffer, {"method": "RK4"})
     assert "locate_peaks" in prepare_compiled(buffer, {"locate_peaks": False})
     cases = pd.DataFrame({"v0": [3.0, 3.0], "method": ["LSODA", "RK4"]}, index=[10, 11])
-    with pytest.raises(lumped.ParameterError, match="row 11"):
+    with pytest.raises(lumped.ParameterError, match="row 11: .*RK4"):
         simulate_many(buffer, cases, engine="compiled")
     auto = simulate_many(buffer, cases)
     rk4 = lumped.simulate(buffer, v0=3.0, method="RK4").metrics
