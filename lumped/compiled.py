@@ -19,12 +19,19 @@ bodies' equations and the impact, which the scalar code writes over a
 
 numba is imported with this module, which :mod:`lumped.batch` loads only when the compiled
 engine runs (``import lumped`` and ``hpbuffer --help`` stay cheap); the compiled code is cached
-on disk (numba's cache, next to this file) so that only the first run on a machine compiles.
+on disk (numba's cache) so that only the first run on a machine compiles (20-25 s on a loaded
+2-core machine; loading the cache about 1 s). numba keys its cache on this file alone, while
+the compiled code holds the kernels of lumped.passages and lumped.gas too: the cache folder is
+therefore named by a digest of all three sources (:func:`cache_folder`), so that a change to
+any of them compiles afresh instead of loading stale code.
 """
 from __future__ import annotations
 
+import hashlib
 import math
+import os
 import types
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -95,6 +102,22 @@ _column_pressure = compiled(gas.column_pressure,
                             polytropic_pressure=compiled(gas.polytropic_pressure))
 _polytropic_energy = compiled(gas.polytropic_energy)
 
+def cache_folder() -> Path:
+    """Where numba caches this module's compiled code: a folder named by the digest of the
+    sources compiled into it (this module, lumped.passages, lumped.gas), in lumped's
+    __pycache__ or, where that is not writable, in ~/.cache/hpbuffer."""
+    digest = hashlib.sha256()
+    for source in (__file__, passages.__file__, gas.__file__):
+        digest.update(Path(source).read_bytes())
+    name = f"numba-{digest.hexdigest()[:16]}"
+    here = Path(__file__).resolve().parent / "__pycache__"
+    if os.access(here if here.exists() else here.parent, os.W_OK):
+        return here / name
+    return Path.home() / ".cache" / "hpbuffer" / name
+
+
+_NUMBA_CACHE_DIR = numba.config.CACHE_DIR
+numba.config.CACHE_DIR = str(cache_folder())   # read by each cached function's definition
 _jit = numba.njit(cache=True)
 
 
@@ -628,3 +651,6 @@ def tableau() -> tuple[np.ndarray, ...]:
     a[:, :5] = RK45.A
     return (a, np.asarray(RK45.B, float), np.asarray(RK45.C, float), np.asarray(RK45.E, float),
             np.asarray(RK45.P, float))
+
+
+numba.config.CACHE_DIR = _NUMBA_CACHE_DIR      # the cached functions above keep their folder
