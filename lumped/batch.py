@@ -198,8 +198,11 @@ def run_compiled(cases: list[CompiledCase], keep_errors: bool) -> list[dict]:
     return rows
 
 
-STATUS_MESSAGES = {-1: "the step size fell below round-off", -2: "spool contact chatters",
-                   -3: "the state is not finite"}
+STATUS_MESSAGES = {-1: "the step size fell below round-off",
+                   -2: "spool contact chatters (more than lumped.compiled.MAX_SEGMENTS contact "
+                       "changes)",
+                   -3: "the state is not finite",
+                   -4: "more than lumped.compiled.MAX_STEPS steps"}
 
 
 def compiled_metrics(compiled, case: CompiledCase, r: np.ndarray) -> LandingMetrics:

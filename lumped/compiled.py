@@ -74,7 +74,8 @@ REYNOLDS_OUT = (RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE)
 """The Reynolds maxima in lumped.passages.PASSAGES' order."""
 
 # Status codes of a landing's run.
-RUNNING, REACHED_END, BOTTOMED_OUT, STEP_TOO_SMALL, CHATTERS, NOT_FINITE = 0, 1, 2, -1, -2, -3
+(RUNNING, REACHED_END, BOTTOMED_OUT, STEP_TOO_SMALL, CHATTERS, NOT_FINITE,
+ TOO_MANY_STEPS) = 0, 1, 2, -1, -2, -3, -4
 MAX_SEGMENTS = 5000
 MAX_STEPS = 10_000_000
 EVENT_TOLERANCE = 4.0 * np.finfo(float).eps     # brentq's xtol and rtol in solve_ivp's events
@@ -473,8 +474,8 @@ def _next_mode(p, y, event, net):
 
 
 @_jit
-def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, c_tab, e_tab,
-                      p_tab, atol_scale, out):
+def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_tab, p_tab,
+                      atol_scale, out):
     """Integrate one landing from touchdown state ``y_start`` in ``mode`` to ``t_end`` (s) and
     fill ``out`` (the indices STATUS ...)."""
     out[:] = 0.0
@@ -621,7 +622,7 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, c_t
             if t >= t_end:
                 status = REACHED_END
             if out[STEPS] > MAX_STEPS:
-                status = STEP_TOO_SMALL
+                status = TOO_MANY_STEPS
         if status != RUNNING:
             break
         mode = _next_mode(p, y, ended, scratch)
@@ -633,24 +634,24 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, c_t
 
 
 @_jit
-def integrate_many(params, y_start, modes, t_end, rtol, max_step, a_tab, b_tab, c_tab, e_tab,
-                   p_tab, atol_scale):
+def integrate_many(params, y_start, modes, t_end, rtol, max_step, a_tab, b_tab, e_tab, p_tab,
+                   atol_scale):
     """Every landing of the batch (one row of ``params`` and ``y_start`` each); the OUT_SIZE
     results of each, one row per landing."""
     n = params.shape[0]
     out = np.empty((n, OUT_SIZE))
     for i in range(n):
         integrate_landing(params[i], y_start[i], modes[i], t_end[i], rtol[i], max_step[i],
-                          a_tab, b_tab, c_tab, e_tab, p_tab, atol_scale, out[i])
+                          a_tab, b_tab, e_tab, p_tab, atol_scale, out[i])
     return out
 
 
 def tableau() -> tuple[np.ndarray, ...]:
-    """Dormand-Prince 5(4) as scipy's RK45 holds it: A (6 x 6, padded), B, C, E, P."""
+    """Dormand-Prince 5(4) as scipy's RK45 holds it: A (6 x 6, padded), B, E, P (the nodes C
+    are not needed: the equations do not depend on time)."""
     a = np.zeros((6, 6))
     a[:, :5] = RK45.A
-    return (a, np.asarray(RK45.B, float), np.asarray(RK45.C, float), np.asarray(RK45.E, float),
-            np.asarray(RK45.P, float))
+    return (a, np.asarray(RK45.B, float), np.asarray(RK45.E, float), np.asarray(RK45.P, float))
 
 
 numba.config.CACHE_DIR = _NUMBA_CACHE_DIR      # the cached functions above keep their folder
