@@ -2,12 +2,13 @@
 
 The cases are a DataFrame whose columns carry :func:`lumped.integration.simulate`'s keyword
 names (``v0``, ``mass``, ``damper``, ``t_end``, ...); the result keeps their order. This module
-holds the reference path, one :func:`simulate` per row, and the batched engine of the paper
-model, every supported row integrated by one compiled loop (:mod:`lumped.compiled`, imported
-only when it runs); it gives the same table within the integrators' tolerance
+holds the reference path, one :func:`simulate` per row, and the batched engine, every
+supported row integrated by one compiled loop (:mod:`lumped.compiled`, imported only when it
+runs): the paper model, and the orifice law of the physical model with rigid oil and the
+polytrope; it gives the same table within the integrators' tolerance
 (tests/lumped/test_batch_engine.py). ``engine="auto"`` (the default) takes the compiled engine
-for the rows it supports and the reference path for the others (the physical model, a
-calibration, ``method`` other than the adaptive default, ``locate_peaks=False``).
+for the rows it supports and the reference path for the others (the real gas, compressible
+oil, a calibration, ``method`` other than the adaptive default, ``locate_peaks=False``).
 """
 from __future__ import annotations
 
@@ -21,8 +22,8 @@ import pandas as pd
 from lumped.dynamics import SpoolMode, touchdown
 from lumped.errors import IntegrationError, LumpedError, ParameterError
 from lumped.events import Event
-from lumped.integration import (ATOL_SCALE, DEFAULT_RTOL, check_inputs, initial_mode,
-                                require_compression, simulate)
+from lumped.integration import (ATOL_SCALE, DEFAULT_RTOL, PHYSICAL_RTOL, check_inputs,
+                                initial_mode, require_compression, simulate)
 from lumped.metrics import (LandingMetrics, ReynoldsMax, compression_work_J, efficiency_bound,
                             efficiency_of_work, is_settled)
 from lumped.energy import landing_energy_J
@@ -162,7 +163,9 @@ def prepare_compiled(buffer: BufferParameters, keywords: dict) -> CompiledCase |
     reason = compiled.supports(plant)
     if reason:
         return reason
-    rtol = DEFAULT_RTOL if kw["rtol"] is None else kw["rtol"]
+    rtol = kw["rtol"]
+    if rtol is None:
+        rtol = PHYSICAL_RTOL if plant.is_physical else DEFAULT_RTOL
     check_inputs(kw["v0"], kw["t_end"], kw["method"], rtol)
     if kw["method"] not in COMPILED_METHODS:
         return f"method {kw['method']!r}"

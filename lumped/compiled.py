@@ -48,11 +48,16 @@ PARAMETER_FIELDS = (
     "spool_travel_m", "viscosity_Pa_s", "density_kg_m3", "stroke_end_m",
     "damping_hole_diameter_m", "damping_hole_count", "flow_hole_diameter_m", "flow_hole_count",
     "spool_hole_diameter_m", "spool_hole_count", "valve_hole_diameter_m", "valve_hole_count")
-"""The Plant fields of the parameter vector, in its order (SI)."""
+"""The Plant fields of the parameter vector, in its order (SI); after them the orifice law's
+entries (ORIFICE ...: a flag and the holes' lengths, from Plant.orifice) and the per-landing
+slots of the splits' warm start (lumped.split.SplitMemory) and of a failed split."""
 (MASS_BODY, MASS_SPOOL, GRAVITY, AREA, P0, POLY_N, COLUMN, G_INNER, G_DAMPING, R2_INNER,
  G_SPOOL, G_VALVE, ANNULUS_FACTOR, SPOOL_AREA, GUIDE_RADIUS, BORE_LARGE, BORE_SMALL, TAPER,
  ANNULUS_L0, SPRING, PRELOAD, TRAVEL, VISCOSITY, DENSITY, STROKE_END, D_DAMPING, N_DAMPING,
- D_FLOW, N_FLOW, D_SPOOL, N_SPOOL, D_VALVE, N_VALVE) = range(len(PARAMETER_FIELDS))
+ D_FLOW, N_FLOW, D_SPOOL, N_SPOOL, D_VALVE, N_VALVE, ORIFICE, L_DAMPING, L_FLOW, L_SPOOL,
+ L_VALVE, MEMORY_FLOW, MEMORY_DROP, MEMORY_EXPONENT, MEMORY_SHARE, SPLIT_FAILED
+ ) = range(len(PARAMETER_FIELDS) + 10)
+PARAMETER_SIZE = SPLIT_FAILED + 1
 
 # Spool contact modes (lumped.dynamics.SpoolMode) as codes.
 SEATED, FREE, AT_TOP = 0, 1, 2
@@ -75,7 +80,7 @@ REYNOLDS_OUT = (RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE)
 
 # Status codes of a landing's run.
 (RUNNING, REACHED_END, BOTTOMED_OUT, STEP_TOO_SMALL, CHATTERS, NOT_FINITE,
- TOO_MANY_STEPS) = 0, 1, 2, -1, -2, -3, -4
+ TOO_MANY_STEPS, SPLIT_FAILS) = 0, 1, 2, -1, -2, -3, -4, -5
 MAX_SEGMENTS = 5000
 MAX_STEPS = 10_000_000
 EVENT_TOLERANCE = 4.0 * np.finfo(float).eps     # brentq's xtol and rtol in solve_ivp's events
@@ -99,9 +104,39 @@ _disc_area = compiled(passages.disc_area_m2)
 _hole_reynolds = compiled(passages.hole_reynolds, disc_area_m2=_disc_area)
 _annulus_reynolds = compiled(passages.annulus_reynolds,
                              annulus_flow_area_m2=compiled(passages.annulus_flow_area_m2))
-_column_pressure = compiled(gas.column_pressure,
-                            polytropic_pressure=compiled(gas.polytropic_pressure))
+_polytropic_pressure = compiled(gas.polytropic_pressure)
+_column_pressure = compiled(gas.column_pressure, polytropic_pressure=_polytropic_pressure)
 _polytropic_energy = compiled(gas.polytropic_energy)
+# The orifice law and the gap law of the physical model, from their own code.
+_ldm_constants = compiled(passages._ldm_constants)
+_ldm_dip = compiled(passages._ldm_dip)
+_creeping = compiled(passages.creeping_hole_coefficient)
+_jet_reynolds = compiled(passages.jet_reynolds_kernel, _ldm_constants=_ldm_constants,
+                         _ldm_dip=_ldm_dip)
+_pressure_function = compiled(passages.orifice_pressure_function,
+                              creeping_hole_coefficient=_creeping,
+                              jet_reynolds_kernel=_jet_reynolds,
+                              _smootherstep=compiled(passages._smootherstep))
+_orifice_flow = compiled(
+    passages.orifice_flow_rate_kernel, creeping_hole_coefficient=_creeping,
+    _correlation_reynolds=compiled(passages._correlation_reynolds,
+                                   _ldm_constants=_ldm_constants, _ldm_dip=_ldm_dip),
+    _blend_reynolds=compiled(passages._blend_reynolds,
+                             orifice_pressure_function=_pressure_function),
+    orifice_pressure_function=_pressure_function)
+_annulus_area = compiled(passages.annulus_flow_area_m2)
+_gap_friction = compiled(
+    passages.gap_friction_kernel, annulus_conductance_kernel=_annulus_conductance,
+    annulus_flow_area_m2=_annulus_area,
+    annulus_laminar_friction_constant_kernel=compiled(
+        passages.annulus_laminar_friction_constant_kernel, annulus_flow_area_m2=_annulus_area,
+        annulus_conductance_kernel=_annulus_conductance),
+    churchill_friction_kernel=compiled(passages.churchill_friction_kernel))
+_friction_drop = compiled(passages.annulus_friction_drop_kernel,
+                          couette_flow_rate_kernel=_couette, gap_friction_kernel=_gap_friction)
+_gap_drop = compiled(passages.annulus_pressure_drop_parts_kernel,
+                     annulus_friction_drop_kernel=_friction_drop,
+                     annulus_flow_area_m2=_annulus_area)
 
 def cache_folder() -> Path:
     """Where numba caches this module's compiled code: a folder named by the digest of the
@@ -123,18 +158,150 @@ _jit = numba.njit(cache=True)
 
 
 def parameter_vector(plant: Plant) -> np.ndarray:
-    """The plant's PARAMETER_FIELDS as one float array."""
-    return np.array([float(getattr(plant, name)) for name in PARAMETER_FIELDS])
+    """The plant's PARAMETER_FIELDS, its orifice law's entries and fresh warm-start slots as
+    one float array of PARAMETER_SIZE."""
+    out = np.zeros(PARAMETER_SIZE)
+    out[:len(PARAMETER_FIELDS)] = [float(getattr(plant, name)) for name in PARAMETER_FIELDS]
+    holes = plant.orifice
+    if holes is not None:
+        out[ORIFICE] = 1.0
+        for (d, n, length), hole_set in zip(
+                ((D_DAMPING, N_DAMPING, L_DAMPING), (D_FLOW, N_FLOW, L_FLOW),
+                 (D_SPOOL, N_SPOOL, L_SPOOL), (D_VALVE, N_VALVE, L_VALVE)),
+                (holes.inner_holes, holes.flow_hole, holes.spool_holes, holes.one_way_valve)):
+            out[d], out[n], out[length] = hole_set.diameter_m, hole_set.count, hole_set.length_m
+    out[MEMORY_EXPONENT], out[MEMORY_SHARE] = 2.0, 0.5     # lumped.split.SplitMemory()
+    return out
 
 
 def supports(plant: Plant) -> str:
-    """'' when this engine integrates the plant, else why not (the physical model, an oil
-    inertance)."""
-    if plant.is_physical:
-        return "the physical model (orifice law, real gas, compressible oil)"
+    """'' when this engine integrates the plant, else why not (the real gas, compressible oil,
+    an oil inertance)."""
+    if plant.real_gas is not None or plant.oil_chambers is not None:
+        return "the physical model's real gas or compressible oil"
     if plant.inertance_inner_kg_m4 != 0.0 or plant.annulus_inertance_factor != 0.0:
         return "an oil inertance"
     return ""
+
+
+SPLIT_TOLERANCE = 1e-13          # lumped.split.SPLIT_TOLERANCE
+SPLIT_MAX_ITERATIONS = 200       # lumped.split.SPLIT_MAX_ITERATIONS
+SHARP_EDGE_DISCHARGE_COEFFICIENT = 0.6   # lumped.split: a first guess of the drop only
+INNER, GROUP = 0, 1              # the two splits' residuals (:func:`_split_residual`)
+
+
+@_jit
+def _hole_flow(p, d, length, count, dp):
+    """lumped.split.hole_set_flow: (Q, dQ/d(dP)) of ``count`` holes at the drop ``dp``."""
+    q, slope = _orifice_flow(dp, p[d], p[length], p[DENSITY], p[VISCOSITY])
+    return p[count] * q, p[count] * slope
+
+
+@_jit
+def _split_residual(p, kind, x, geometry, target, byproducts):
+    """The residual and slope of lumped.split.inner_split (kind INNER, in x = ln |dP|; target
+    ln |Q|) or of lumped.split.spool_group_split (kind GROUP, in the annulus' flow x; target
+    the group's flow; ``geometry``: r_i, r_o, L, the wall's speed); its by-products at x into
+    ``byproducts`` (inner: the drop, the damping holes' flow, dQ/d(dP); group: the drop, the
+    valve's flow, the friction drop)."""
+    if kind == INNER:
+        drop = math.exp(x)
+        q_damping, damping_slope = _hole_flow(p, D_DAMPING, L_DAMPING, N_DAMPING, drop)
+        q_flow, flow_slope = _hole_flow(p, D_FLOW, L_FLOW, N_FLOW, drop)
+        total, slope = q_damping + q_flow, damping_slope + flow_slope
+        byproducts[0], byproducts[1], byproducts[2] = drop, q_damping, slope
+        return math.log(total) - target, drop * slope / total
+    drop, drop_slope, friction = _gap_drop(x, geometry[0], geometry[1], geometry[2],
+                                           p[DENSITY], p[VISCOSITY], geometry[3])
+    q_spool, spool_slope = _hole_flow(p, D_SPOOL, L_SPOOL, N_SPOOL, drop)
+    q_valve, valve_slope = 0.0, 0.0
+    if drop < 0.0:                                    # lumped.split.valve_flow
+        q_valve, valve_slope = _hole_flow(p, D_VALVE, L_VALVE, N_VALVE, drop)
+    byproducts[0], byproducts[1], byproducts[2] = drop, q_valve, friction
+    return x + q_spool + q_valve - target, 1.0 + (spool_slope + valve_slope) * drop_slope
+
+
+@_jit
+def _monotone_root(p, kind, geometry, target, lo, hi, guess, scale, byproducts):
+    """lumped.split.monotone_root of :func:`_split_residual` (``scale`` <= 0: the root's own);
+    a failure sets p[SPLIT_FAILED] and returns the last point."""
+    ends_lo, ends_hi = lo, hi
+    if lo == hi:
+        _split_residual(p, kind, lo, geometry, target, byproducts)
+        return lo
+    x = min(max(guess, lo), hi)
+    for _ in range(SPLIT_MAX_ITERATIONS):
+        r, slope = _split_residual(p, kind, x, geometry, target, byproducts)
+        if r == 0.0:
+            return x
+        if r < 0.0:
+            lo = x
+        else:
+            hi = x
+        if not slope > 0.0:
+            p[SPLIT_FAILED] = 1.0
+            return x
+        new = x - r / slope
+        if not lo <= new <= hi:
+            new = 0.5 * (lo + hi)
+        tolerance = SPLIT_TOLERANCE * (abs(new) if scale <= 0.0 else scale)
+        if abs(new - x) <= tolerance:
+            pinned = False
+            for end, sign in ((ends_lo, -1.0), (ends_hi, 1.0)):
+                if abs(x - end) <= 4.0 * tolerance:
+                    pinned = True
+                    if sign * _split_residual(p, kind, end, geometry, target, byproducts)[0] < 0.0:
+                        p[SPLIT_FAILED] = 1.0
+            if pinned:
+                _split_residual(p, kind, x, geometry, target, byproducts)
+            return x
+        x = new
+    p[SPLIT_FAILED] = 1.0
+    return x
+
+
+@_jit
+def _inner_split(p, q_total, byproducts):
+    """lumped.split.inner_split: (drop, damping holes' flow, flow hole's flow)."""
+    if not math.isfinite(q_total):
+        p[SPLIT_FAILED] = 1.0
+        return 0.0, 0.0, 0.0
+    if q_total == 0.0:
+        return 0.0, 0.0, 0.0
+    magnitude = abs(q_total)
+    if p[MEMORY_FLOW] == 0.0:                       # SplitMemory.inner_guess
+        area = 0.0
+        for d, n in ((D_DAMPING, N_DAMPING), (D_FLOW, N_FLOW)):
+            area += p[n] * math.pi * p[d] ** 2 / 4.0
+        coefficient = p[DENSITY] / (2.0 * (SHARP_EDGE_DISCHARGE_COEFFICIENT * area) ** 2)
+        guess = coefficient * magnitude * magnitude
+    else:
+        guess = p[MEMORY_DROP] * (magnitude / p[MEMORY_FLOW]) ** p[MEMORY_EXPONENT]
+    geometry = np.zeros(4)
+    _monotone_root(p, INNER, geometry, math.log(magnitude), -np.inf, np.inf, math.log(guess),
+                   1.0, byproducts)
+    drop = byproducts[0]
+    p[MEMORY_FLOW], p[MEMORY_DROP] = magnitude, drop
+    p[MEMORY_EXPONENT] = magnitude / (drop * byproducts[2])
+    q_damping = math.copysign(byproducts[1], q_total)
+    return math.copysign(drop, q_total), q_damping, q_total - q_damping
+
+
+@_jit
+def _group_split(p, geometry, q_total, couette, byproducts):
+    """lumped.split.spool_group_split: (drop, spool holes', annulus', valve's flow, friction
+    drop)."""
+    if not math.isfinite(q_total + couette):
+        p[SPLIT_FAILED] = 1.0
+        return 0.0, 0.0, 0.0, 0.0, 0.0
+    driven = q_total - couette
+    q = _monotone_root(p, GROUP, geometry, q_total, min(q_total, 0.0, couette),
+                       max(q_total, 0.0, couette), couette + p[MEMORY_SHARE] * driven,
+                       max(abs(q_total), abs(couette)), byproducts)
+    if driven != 0.0:
+        p[MEMORY_SHARE] = min(max((q - couette) / driven, 0.0), 1.0)
+    drop, q_valve, friction = byproducts[0], byproducts[1], byproducts[2]
+    return drop, q_total - q - q_valve, q, q_valve, friction
 
 
 @_jit
@@ -145,20 +312,33 @@ def evaluate(p, x, v, xh, vh, mode, out):
     r_i = p[GUIDE_RADIUS]
     s = min(max(x / p[TAPER], 0.0), 1.0)
     r_o = p[BORE_LARGE] + (p[BORE_SMALL] - p[BORE_LARGE]) * s
-    p1 = _column_pressure(p[P0], p[COLUMN], x, p[POLY_N])
     q_in = p[AREA] * v
-    dp_2n = q_in / p[G_INNER] + p[R2_INNER] * q_in * abs(q_in)
     length = p[ANNULUS_L0] + max(xh, 0.0)
     mu = p[VISCOSITY]
-    g_ann = _annulus_conductance(r_i, r_o, length, mu) / p[ANNULUS_FACTOR]
     q_couette = _couette(r_i, r_o, vh)
     driving = q_in - p[SPOOL_AREA] * vh - q_couette
-    g_valve = p[G_VALVE] if driving < 0.0 else 0.0
-    dp_n1 = driving / (p[G_SPOOL] + g_ann + g_valve)
-    q1 = p[G_SPOOL] * dp_n1
-    q4 = g_ann * dp_n1 + q_couette
-    q_valve = g_valve * dp_n1
-    wall = _wall_force(r_i, r_o, length, mu, dp_n1, vh)
+    if p[ORIFICE] == 0.0:
+        p1 = _column_pressure(p[P0], p[COLUMN], x, p[POLY_N])
+        dp_2n = q_in / p[G_INNER] + p[R2_INNER] * q_in * abs(q_in)
+        g_ann = _annulus_conductance(r_i, r_o, length, mu) / p[ANNULUS_FACTOR]
+        g_valve = p[G_VALVE] if driving < 0.0 else 0.0
+        dp_n1 = driving / (p[G_SPOOL] + g_ann + g_valve)
+        q1 = p[G_SPOOL] * dp_n1
+        q4 = g_ann * dp_n1 + q_couette
+        q_valve = g_valve * dp_n1
+        wall = _wall_force(r_i, r_o, length, mu, dp_n1, vh)
+        q_damping = q_in * p[G_DAMPING] / p[G_INNER]
+        dissipation = dp_2n * q_in + dp_n1 * (q1 + q4 + q_valve) - wall * vh
+    else:       # lumped.network.physical_network of rigid oil and the polytrope
+        p1 = _polytropic_pressure(p[P0], p[AREA] * p[COLUMN], p[AREA] * (p[COLUMN] - x),
+                                  p[POLY_N])
+        byproducts = np.empty(3)
+        dp_2n, q_damping, q_flow = _inner_split(p, q_in, byproducts)
+        geometry = np.array([r_i, r_o, length, vh])
+        dp_n1, q1, q4, q_valve, friction = _group_split(p, geometry, q_in - p[SPOOL_AREA] * vh,
+                                                        q_couette, byproducts)
+        wall = _wall_force(r_i, r_o, length, mu, friction, vh)
+        dissipation = dp_2n * (q_damping + q_flow) + dp_n1 * (q1 + q4 + q_valve) - wall * vh
     p_inner = p1 + dp_n1
     p_lower = p_inner + dp_2n
     m, m_h, g = p[MASS_BODY], p[MASS_SPOOL], p[GRAVITY]
@@ -174,10 +354,10 @@ def evaluate(p, x, v, xh, vh, mode, out):
         push = m12 * a - f_spool
         reaction = push if mode == SEATED else -push
     out[ACC], out[SPOOL_ACC] = a, ah
-    out[DISSIPATION] = dp_2n * q_in + dp_n1 * (q1 + q4 + q_valve) - wall * vh
+    out[DISSIPATION] = dissipation
     out[P_LOWER], out[P_INNER], out[P_UPPER] = p_lower, p_inner, p1
     out[Q_IN], out[Q_SPOOL], out[Q_ANNULUS], out[Q_VALVE] = q_in, q1, q4, q_valve
-    out[Q_DAMPING] = q_in * p[G_DAMPING] / p[G_INNER]
+    out[Q_DAMPING] = q_damping
     out[BORE], out[DRIVING], out[REACTION], out[WALL] = r_o, driving, reaction, wall
 
 
@@ -549,6 +729,8 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
             for i in range(5):
                 if not math.isfinite(y_new[i]):
                     status = NOT_FINITE
+            if p[SPLIT_FAILED] != 0.0:
+                status = SPLIT_FAILS
             if status != RUNNING:
                 break
             # dense output of the step: Q = K^T P

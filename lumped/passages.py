@@ -422,8 +422,8 @@ def jet_reynolds_kernel(reynolds: float, ratio: float) -> tuple[float, float]:
         if abs(step) <= JET_REYNOLDS_STEP_TOLERANCE * x:
             slope = 1.0 + viscous * reynolds / (x * x) + reynolds * _ldm_dip(x, ratio)[1]
             return x, (x / reynolds) / slope
-    raise ParameterError(f"discharge coefficient: no convergence at reynolds={reynolds!r}, "
-                         f"length_over_diameter={ratio!r}")
+    raise ParameterError(f"discharge coefficient: no convergence at reynolds={reynolds}, "
+                         f"length_over_diameter={ratio}")   # (no !r: numba compiles this too)
 
 
 def discharge_coefficient(reynolds: float, length_over_diameter: float) -> float:
@@ -535,8 +535,8 @@ def _blend_reynolds(target: float, ratio: float, ends: tuple[float, float]) -> f
         if abs(step) <= ORIFICE_INVERSE_TOLERANCE * re:
             return re - step
         re = re - step if lo < re - step < hi else 0.5 * (lo + hi)
-    raise ParameterError(f"orifice law: no inverse in the blend at Phi={target!r}, "
-                         f"length_over_diameter={ratio!r}")
+    raise ParameterError(f"orifice law: no inverse in the blend at Phi={target}, "
+                         f"length_over_diameter={ratio}")   # (no !r: numba compiles this too)
 
 
 def orifice_flow_rate_kernel(dp: float, d: float, length: float, rho: float,
