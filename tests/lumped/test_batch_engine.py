@@ -31,7 +31,9 @@ from lumped.batch import ERROR_COLUMN, prepare_compiled, simulate_many
 from lumped.dynamics import SpoolMode, accelerations, impact
 from lumped.energy import gas_energy, mechanical_energy
 from lumped.network import network
+from lumped.fit import PHYSICAL_FITTED
 from lumped.plant import build_plant
+from lumped.split import GapGeometry, SplitMemory, inner_split, spool_group_split
 
 AGREEMENT = 1e-3
 ROUND_OFF = 1e-9
@@ -39,6 +41,9 @@ ROUND_OFF = 1e-9
 driving flow, the spool's force balance: 1e-11 seen); a wrong re-expression differs by O(1)."""
 OWN_CHECKS = ("reynolds_max_spool_holes", "reynolds_max_one_way_valve", "final_speed_m_s",
               "energy_residual")
+ROUND_OFF_FLOOR = {"spool_stroke_max_m": 1e-12, "spool_speed_max_m_s": 1e-12}
+"""Below these (m, m/s) a seated spool's travel and speed are round-off (LSODA's seated spool
+drifts to 1e-21 m), compared absolutely."""
 MODES = {compiled.SEATED: SpoolMode.SEATED, compiled.FREE: SpoolMode.FREE,
          compiled.AT_TOP: SpoolMode.AT_TOP}
 
@@ -46,6 +51,19 @@ MODES = {compiled.SEATED: SpoolMode.SEATED, compiled.FREE: SpoolMode.FREE,
 @pytest.fixture(scope="module")
 def buffer():
     return lumped.load_buffer()
+
+
+PHYSICAL_PATH = lumped.DEFAULT_BUFFER_PATH.with_name("buffer_physical.toml")
+
+
+@pytest.fixture(scope="module")
+def orifice_buffer(buffer):
+    """The physical model's orifice law with rigid oil and the polytrope: the paper model with
+    [passages] law = "orifice" and the holes and gas column of data/buffer_physical.toml's
+    refit (benchmarks/bench_physical.py's "orifice law (rigid, polytrope)")."""
+    physical = lumped.load_buffer(PHYSICAL_PATH)
+    return buffer.with_values({("passages", "law"): "orifice", **{
+        key: getattr(getattr(physical, key[0]), key[1]) for key in PHYSICAL_FITTED}})
 
 
 def random_cases(buffer, count: int, seed: int) -> pd.DataFrame:
@@ -71,9 +89,13 @@ def assert_agree(fast: pd.DataFrame, ref: pd.DataFrame, cases: pd.DataFrame) -> 
         if ref[column].dtype.kind != "f" or column in OWN_CHECKS:
             continue
         assert (fast[column].isna() == ref[column].isna()).all(), column
-        rows = ~ref["bottomed_out"] if column == "efficiency" else slice(None)
-        worst = relative(fast[column][rows], ref[column][rows]).max()
-        assert worst <= AGREEMENT, f"{column}: {worst:.3g}"
+        if ref[column].isna().all():
+            continue            # no landing settled: no static values to compare
+        rows = ref[column].notna() & (~ref["bottomed_out"] if column == "efficiency" else True)
+        off = (fast[column][rows] - ref[column][rows]).abs()
+        within = (off <= AGREEMENT * ref[column][rows].abs()) | (off <= ROUND_OFF_FLOOR.get(
+            column, 0.0))
+        assert within.all(), f"{column}: {relative(fast[column], ref[column]).max():.3g}"
     assert ((fast["final_speed_m_s"] - ref["final_speed_m_s"]).abs()
             <= AGREEMENT * cases["v0"]).all()
     assert fast["energy_residual"].max() <= ref["energy_residual"].max()
@@ -117,6 +139,69 @@ def test_compiled_network_matches_the_scalar_network(buffer):
                         value, rel=ROUND_OFF, abs=ROUND_OFF * cancelling.get(index, 0.0)), index
 
 
+def test_compiled_orifice_network_matches_the_scalar_network(orifice_buffer):
+    """The orifice law's network (two splits, lumped.split) compiled: equal to the scalar
+    physical_network within round-off and the splits' tolerance at random states."""
+    rng = np.random.default_rng(9)
+    plant = build_plant(orifice_buffer)
+    params = compiled.parameter_vector(plant)
+    out = np.empty(compiled.NET_SIZE)
+    for _ in range(300):
+        x, v = rng.uniform(0.0, 0.21), rng.uniform(-3.0, 6.0) * rng.choice([1.0, 1e-3])
+        xh, vh = rng.uniform(0.0, plant.spool_travel_m), rng.uniform(-2.0, 2.0)
+        for code, mode in MODES.items():
+            compiled.evaluate(params, x, v, xh, vh, code, out)
+            acc = accelerations(plant, x, v, xh, vh, mode)
+            net = acc.network
+            scale = abs(net.p_lower_Pa) * plant.area_m2
+            for index, value, cancelling in (
+                    (compiled.ACC, acc.acceleration_m_s2, scale / plant.mass_spool_kg),
+                    (compiled.SPOOL_ACC, acc.spool_acceleration_m_s2,
+                     scale / plant.mass_spool_kg),
+                    (compiled.REACTION, acc.stop_reaction_N, scale),
+                    (compiled.P_LOWER, net.p_lower_Pa, 0.0),
+                    (compiled.P_INNER, net.p_inner_Pa, abs(net.p_lower_Pa)),
+                    (compiled.P_UPPER, net.p_upper_Pa, 0.0),
+                    (compiled.DISSIPATION, net.dissipation_W, 0.0),
+                    (compiled.Q_SPOOL, net.q_spool_holes_m3_s, abs(net.q_displaced_m3_s)),
+                    (compiled.Q_ANNULUS, net.q_annulus_m3_s, abs(net.q_displaced_m3_s)),
+                    (compiled.Q_VALVE, net.q_one_way_valve_m3_s, abs(net.q_displaced_m3_s)),
+                    (compiled.Q_DAMPING, net.q_inner_holes_m3_s, 0.0),
+                    (compiled.WALL, net.spool_wall_force_N, 0.0)):
+                assert out[index] == pytest.approx(value, rel=ROUND_OFF,
+                                                   abs=ROUND_OFF * abs(cancelling)), index
+    assert params[compiled.SPLIT_FAILED] == 0.0
+
+
+def test_compiled_splits_match_lumped_split(orifice_buffer):
+    """The re-expressed roots against lumped.split's own (each from a fresh warm start)."""
+    rng = np.random.default_rng(10)
+    plant = build_plant(orifice_buffer)
+    holes, rho, mu = plant.orifice, plant.density_kg_m3, plant.viscosity_Pa_s
+    byproducts = np.empty(3)
+    for _ in range(300):
+        q = rng.choice([-1.0, 1.0]) * 10.0 ** rng.uniform(-9.0, -1.0)
+        params = compiled.parameter_vector(plant)
+        expected = inner_split(holes.inner_holes, holes.flow_hole, q, rho, mu, (0, 0, 0, 0),
+                               SplitMemory())
+        assert compiled._inner_split(params, q, byproducts) == pytest.approx(
+            (expected.pressure_drop_Pa, expected.q_inner_holes_m3_s,
+             expected.q_flow_hole_m3_s), rel=ROUND_OFF)
+        gap = GapGeometry(plant.guide_radius_m, rng.uniform(0.0400, 0.06), rng.uniform(0.05, 0.2),
+                          rng.uniform(-3.0, 3.0))
+        couette = compiled._couette(gap.inner_radius_m, gap.outer_radius_m, gap.wall_speed_m_s)
+        group = spool_group_split(holes.spool_holes, holes.one_way_valve, gap, q, couette, rho,
+                                  mu, (0, 0, 0, 0), SplitMemory())
+        got = compiled._group_split(params, np.array(gap), q, couette, byproducts)
+        scale = max(abs(q), abs(couette))
+        assert got[0] == pytest.approx(group.pressure_drop_Pa, rel=ROUND_OFF)
+        assert got[1:4] == pytest.approx((group.q_spool_holes_m3_s, group.q_annulus_m3_s,
+                                          group.q_one_way_valve_m3_s), abs=ROUND_OFF * scale)
+        assert got[4] == pytest.approx(group.annulus_friction_drop_Pa, rel=ROUND_OFF,
+                                       abs=ROUND_OFF * abs(group.pressure_drop_Pa))
+        assert params[compiled.SPLIT_FAILED] == 0.0
+
+
 def test_compiled_energies_and_impact_match_the_scalar_ones(buffer):
     rng = np.random.default_rng(8)
     plant = build_plant(buffer, mass_kg=30000.0)
@@ -137,6 +222,24 @@ def test_compiled_landings_agree_with_simulate(buffer):
     cases = random_cases(buffer, 20, seed=15)
     assert_agree(simulate_many(buffer, cases, engine="compiled"),
                  simulate_many(buffer, cases, engine="reference"), cases)
+
+
+def test_compiled_orifice_landings_agree_with_simulate(orifice_buffer):
+    """10 random landings of the orifice law (rigid oil, polytrope; at its default rtol 1e-7,
+    as simulate's), the fast tier's share of the slow test's 200."""
+    cases = random_cases(orifice_buffer, 10, seed=17)
+    assert_agree(simulate_many(orifice_buffer, cases, engine="compiled"),
+                 simulate_many(orifice_buffer, cases, engine="reference"), cases)
+
+
+@pytest.mark.slow
+def test_200_random_orifice_landings_agree_with_simulate(orifice_buffer):
+    """Issue 15, acceptance 1, for the physical model's orifice law (rigid oil, polytrope)."""
+    cases = random_cases(orifice_buffer, 200, seed=2016)
+    fast = simulate_many(orifice_buffer, cases, engine="compiled")
+    ref = simulate_many(orifice_buffer, cases, engine="reference")
+    assert fast["bottomed_out"].any() and not fast["bottomed_out"].all()
+    assert_agree(fast, ref, cases)
 
 
 @pytest.mark.slow
@@ -181,10 +284,11 @@ def test_bad_rows_get_the_reference_error(buffer):
 
 
 def test_rows_the_compiled_engine_does_not_take(buffer):
-    """The physical model, RK4, locate_peaks=False: 'auto' runs them by the reference path,
+    """The physical model's real gas and compressible oil, RK4, locate_peaks=False: 'auto' runs
+    them by the reference path,
     'compiled' refuses them naming the row; an unknown engine is refused."""
-    physical = lumped.load_buffer(lumped.DEFAULT_BUFFER_PATH.with_name("buffer_physical.toml"))
-    assert "physical" in prepare_compiled(physical, {"v0": 3.0})
+    physical = lumped.load_buffer(PHYSICAL_PATH)
+    assert "real gas or compressible oil" in prepare_compiled(physical, {"v0": 3.0})
     assert "RK4" in prepare_compiled(buffer, {"method": "RK4"})
     assert "locate_peaks" in prepare_compiled(buffer, {"locate_peaks": False})
     cases = pd.DataFrame({"v0": [3.0, 3.0], "method": ["LSODA", "RK4"]}, index=[10, 11])
