@@ -205,7 +205,8 @@ STATUS_MESSAGES = {-1: "the step size fell below round-off",
                    -2: "spool contact chatters (more than lumped.compiled.MAX_SEGMENTS contact "
                        "changes)",
                    -3: "the state is not finite",
-                   -4: "more than lumped.compiled.MAX_STEPS steps"}
+                   -4: "more than lumped.compiled.MAX_STEPS steps",
+                   -5: "the split between parallel passages (lumped.split) failed"}
 
 
 def compiled_metrics(compiled, case: CompiledCase, r: np.ndarray) -> LandingMetrics:

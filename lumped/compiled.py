@@ -230,6 +230,7 @@ def _monotone_root(p, kind, geometry, target, lo, hi, guess, scale, byproducts):
         _split_residual(p, kind, lo, geometry, target, byproducts)
         return lo
     x = min(max(guess, lo), hi)
+    last_step = np.inf
     for _ in range(SPLIT_MAX_ITERATIONS):
         r, slope = _split_residual(p, kind, x, geometry, target, byproducts)
         if r == 0.0:
@@ -242,8 +243,10 @@ def _monotone_root(p, kind, geometry, target, lo, hi, guess, scale, byproducts):
             p[SPLIT_FAILED] = 1.0
             return x
         new = x - r / slope
-        if not lo <= new <= hi:
+        if not lo <= new <= hi or (abs(2.0 * r) > abs(last_step * slope)
+                                   and math.isfinite(hi - lo)):
             new = 0.5 * (lo + hi)
+        last_step = new - x
         tolerance = SPLIT_TOLERANCE * (abs(new) if scale <= 0.0 else scale)
         if abs(new - x) <= tolerance:
             pinned = False

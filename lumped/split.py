@@ -13,7 +13,9 @@ With the orifice law a hole set's flow at a given dP is explicit
   dr/dq >= 1, its bracket from the signs of the laws (:func:`spool_group_split`).
 
 Newton steps with the analytic slopes, replaced by bisection whenever one leaves the shrinking
-bracket (:func:`monotone_root`), converge to SPLIT_TOLERANCE. Each root starts from the last
+bracket or is not half the one before (the safeguard of Numerical Recipes' rtsafe, which ends
+Newton's cycling about a kink of the laws, such as the one-way valve's opening at zero drop)
+(:func:`monotone_root`), converge to SPLIT_TOLERANCE. Each root starts from the last
 split of the same plant (:class:`SplitMemory`, a warm start: consecutive evaluations of the
 integrator lie close), which changes the result only below that tolerance.
 """
@@ -84,7 +86,7 @@ def monotone_root(residual, lo: float, hi: float, guess: float, scale: float | N
                   what) -> float:
     """The root in [lo, hi] of an increasing ``residual(x) -> (r, dr/dx)`` with r(lo) <= 0 <=
     r(hi) (``hi`` may be inf): Newton from ``guess``, bisection whenever a step leaves the
-    shrinking bracket; it stops when the next step would be below SPLIT_TOLERANCE of ``scale``
+    shrinking bracket or (the bracket finite) is not half the step before; it stops when the next step would be below SPLIT_TOLERANCE of ``scale``
     (None: of the root itself) and returns the last point evaluated (so that the residual's
     by-products there are the root's).
 
@@ -100,6 +102,7 @@ def monotone_root(residual, lo: float, hi: float, guess: float, scale: float | N
         residual(lo)
         return lo
     x = min(max(guess, lo), hi)
+    last_step = math.inf
     for _ in range(SPLIT_MAX_ITERATIONS):
         r, slope = residual(x)
         if r == 0.0:
@@ -111,8 +114,10 @@ def monotone_root(residual, lo: float, hi: float, guess: float, scale: float | N
         if not slope > 0.0:
             raise SplitError(f"{what()}: the law's slope {slope!r} at {x!r} is not positive")
         new = x - r / slope
-        if not lo <= new <= hi:
-            new = 0.5 * (lo + hi)
+        if not lo <= new <= hi or (abs(2.0 * r) > abs(last_step * slope)
+                                   and math.isfinite(hi - lo)):
+            new = 0.5 * (lo + hi)      # Newton left the bracket or did not halve the step
+        last_step = new - x
         tolerance = SPLIT_TOLERANCE * (abs(new) if scale is None else scale)
         if abs(new - x) <= tolerance:
             _check_not_pinned(residual, x, ends, tolerance, what)
