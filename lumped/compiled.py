@@ -617,6 +617,29 @@ def _step_work(p, mode, y_old, h, q, theta_end, force_start, force_end, v_end, y
     return theta_end * h / 6.0 * (force_start * y_old[1] + 4.0 * middle + force_end * v_end)
 
 
+DIP_SAMPLES = 4
+"""A terminal event whose function ends a step on the side it started, but near zero against
+its change over the step, is sampled at DIP_SAMPLES - 1 inner instants: a crossing and its
+return inside one step (the seat's reaction dipping below zero for a few ms) has no sign change
+at the step's ends, and the step may be longer than the dip."""
+
+
+@_jit
+def _dip(p, k, mode, t_old, y_old, h, q, g_old, y, net):
+    """The first crossing of terminal event ``k`` (in its direction) inside the step found by
+    sampling it (DIP_SAMPLES), located between the samples; NaN when none."""
+    t_a, g_a = t_old, g_old
+    for j in range(1, DIP_SAMPLES):
+        t_b = t_old + h * j / DIP_SAMPLES
+        g_b = _event_at(p, k, mode, t_old, y_old, h, q, t_b, y, net)
+        up = g_a <= 0.0 and g_b >= 0.0
+        down = g_a >= 0.0 and g_b <= 0.0
+        if (EVENT_DIRECTIONS[k] > 0.0 and up) or (EVENT_DIRECTIONS[k] < 0.0 and down):
+            return _locate(p, k, mode, t_old, y_old, h, q, t_a, t_b, g_a, g_b, y, net)
+        t_a, g_a = t_b, g_b
+    return np.nan
+
+
 @_jit
 def _rms(values):
     return math.sqrt(np.mean(values * values))
@@ -755,6 +778,9 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
                 if (EVENT_DIRECTIONS[e] > 0.0 and up) or (EVENT_DIRECTIONS[e] < 0.0 and down):
                     roots[e] = _locate(p, e, mode, t, y, h, q, t, t_new, g_old[e], g_new[e],
                                        y_event, scratch)
+                elif e >= BOTTOM_OUT and (min(abs(g_old[e]), abs(g_new[e]))
+                                          < abs(g_new[e] - g_old[e])):
+                    roots[e] = _dip(p, e, mode, t, y, h, q, g_old[e], y_event, scratch)
             if not math.isnan(roots[MAX_STROKE]) and math.isnan(roots[BOTTOM_OUT]):
                 # the stroke may pass the end and turn back inside one step: no sign change of
                 # the end's event at the step's ends, but the maximum stroke lies beyond it
