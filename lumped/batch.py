@@ -19,16 +19,15 @@ import math
 import numpy as np
 import pandas as pd
 
-from lumped.dynamics import SpoolMode, touchdown
+from lumped.dynamics import SpoolMode, resistant_force_N, touchdown
+from lumped.energy import landing_energy_J
 from lumped.errors import IntegrationError, LumpedError, ParameterError
 from lumped.events import Event
 from lumped.integration import (ATOL_SCALE, DEFAULT_RTOL, PHYSICAL_RTOL, check_inputs,
                                 initial_mode, require_compression, simulate)
 from lumped.metrics import (LandingMetrics, ReynoldsMax, compression_work_J, efficiency_bound,
                             efficiency_of_work, is_settled)
-from lumped.energy import landing_energy_J
 from lumped.network import network
-from lumped.dynamics import resistant_force_N
 from lumped.parameters import BufferParameters
 from lumped.passages import PASSAGES
 from lumped.plant import Plant, build_plant
