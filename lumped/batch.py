@@ -8,7 +8,8 @@ runs): the paper model, and the orifice law of the physical model with rigid oil
 polytrope; it gives the same table within the integrators' tolerance
 (tests/lumped/test_batch_engine.py). ``engine="auto"`` (the default) takes the compiled engine
 for the rows it supports and the reference path for the others (the real gas, compressible
-oil, a calibration, ``method`` other than the adaptive default, ``locate_peaks=False``).
+oil, a calibration, a spline taper, ``method`` other than the adaptive default,
+``locate_peaks=False``); per-landing ``overrides`` of the parameter file are applied first.
 """
 from __future__ import annotations
 
@@ -156,6 +157,8 @@ def prepare_compiled(buffer: BufferParameters, keywords: dict) -> CompiledCase |
         return "a calibration"
     if not kw["locate_peaks"]:
         return "locate_peaks=False"
+    if kw["overrides"]:
+        buffer = buffer.with_values(kw["overrides"])   # validated again, as simulate does
     plant = build_plant(buffer, mass_kg=kw["mass"], damper=kw["damper"],
                         fixed_diameter_m=kw["fixed_diameter_m"])
     compiled = importlib.import_module("lumped.compiled")

@@ -176,11 +176,13 @@ def parameter_vector(plant: Plant) -> np.ndarray:
 
 def supports(plant: Plant) -> str:
     """'' when this engine integrates the plant, else why not (the real gas, compressible oil,
-    an oil inertance)."""
+    an oil inertance, a spline taper)."""
     if plant.real_gas is not None or plant.oil_chambers is not None:
         return "the physical model's real gas or compressible oil"
     if plant.inertance_inner_kg_m4 != 0.0 or plant.annulus_inertance_factor != 0.0:
         return "an oil inertance"
+    if plant.bore_profile is not None:
+        return "a spline taper (the engine's bore is the linear taper)"
     return ""
 
 

@@ -232,6 +232,24 @@ def test_compiled_orifice_landings_agree_with_simulate(orifice_buffer):
                  simulate_many(orifice_buffer, cases, engine="reference"), cases)
 
 
+def test_per_landing_overrides_reach_the_compiled_engine(buffer):
+    """The envelope's ``overrides`` column (oil viscosity and density, gas precharge, a hole
+    diameter per landing) gives the reference path's landings, and changes them: a landing
+    with the overrides differs from the same landing without them."""
+    cases = random_cases(buffer, 6, seed=23)
+    rng = np.random.default_rng(23)
+    cases["overrides"] = [
+        {("oil", "viscosity_Pa_s"): buffer.oil.viscosity_Pa_s * rng.uniform(0.5, 2.0),
+         ("oil", "density_kg_m3"): buffer.oil.density_kg_m3 * rng.uniform(0.97, 1.03),
+         ("gas", "initial_pressure_Pa"): buffer.gas.initial_pressure_Pa * rng.uniform(0.9, 1.1),
+         ("inner_holes", "diameter_m"): buffer.inner_holes.diameter_m * rng.uniform(0.95, 1.05)}
+        for _ in range(len(cases))]
+    fast = simulate_many(buffer, cases, engine="compiled")
+    assert_agree(fast, simulate_many(buffer, cases, engine="reference"), cases)
+    plain = simulate_many(buffer, cases.drop(columns="overrides"), engine="compiled")
+    assert (relative(fast["p_lower_max_Pa"], plain["p_lower_max_Pa"]) > 1e-3).all()
+
+
 @pytest.mark.slow
 def test_200_random_orifice_landings_agree_with_simulate(orifice_buffer):
     """Issue 15, acceptance 1, for the physical model's orifice law (rigid oil, polytrope)."""
