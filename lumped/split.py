@@ -13,7 +13,7 @@ With the orifice law a hole set's flow at a given dP is explicit
   dr/dq >= 1, its bracket from the signs of the laws (:func:`spool_group_split`).
 
 Newton steps with the analytic slopes, replaced by bisection whenever one leaves the shrinking
-bracket (:func:`monotone_root`), converge to SPLIT_TOLERANCE. Each root starts from the last
+bracket or does not halve the step before last (:func:`monotone_root`), converge to SPLIT_TOLERANCE. Each root starts from the last
 split of the same plant (:class:`SplitMemory`, a warm start: consecutive evaluations of the
 integrator lie close), which changes the result only below that tolerance.
 """
@@ -84,7 +84,8 @@ def monotone_root(residual, lo: float, hi: float, guess: float, scale: float | N
                   what) -> float:
     """The root in [lo, hi] of an increasing ``residual(x) -> (r, dr/dx)`` with r(lo) <= 0 <=
     r(hi) (``hi`` may be inf): Newton from ``guess``, bisection whenever a step leaves the
-    shrinking bracket; it stops when the next step would be below SPLIT_TOLERANCE of ``scale``
+    shrinking bracket or fails to halve the step before last (:func:`_slow`; in a finite
+    bracket); it stops when the next step would be below SPLIT_TOLERANCE of ``scale``
     (None: of the root itself) and returns the last point evaluated (so that the residual's
     by-products there are the root's).
 
@@ -100,6 +101,7 @@ def monotone_root(residual, lo: float, hi: float, guess: float, scale: float | N
         residual(lo)
         return lo
     x = min(max(guess, lo), hi)
+    step, step_before = math.inf, math.inf
     for _ in range(SPLIT_MAX_ITERATIONS):
         r, slope = residual(x)
         if r == 0.0:
@@ -111,8 +113,9 @@ def monotone_root(residual, lo: float, hi: float, guess: float, scale: float | N
         if not slope > 0.0:
             raise SplitError(f"{what()}: the law's slope {slope!r} at {x!r} is not positive")
         new = x - r / slope
-        if not lo <= new <= hi:
+        if not lo <= new <= hi or (_slow(new - x, step_before) and math.isfinite(hi - lo)):
             new = 0.5 * (lo + hi)
+        step, step_before = abs(new - x), step
         tolerance = SPLIT_TOLERANCE * (abs(new) if scale is None else scale)
         if abs(new - x) <= tolerance:
             _check_not_pinned(residual, x, ends, tolerance, what)
@@ -120,6 +123,14 @@ def monotone_root(residual, lo: float, hi: float, guess: float, scale: float | N
         x = new
     raise SplitError(f"{what()}: the split between parallel passages did not converge in "
                      f"{SPLIT_MAX_ITERATIONS} iterations (bracket [{lo!r}, {hi!r}])")
+
+
+def _slow(newton_step: float, step_before_last: float) -> bool:
+    """Whether a Newton step fails to halve the step before last: Newton then cycles or
+    crawls (at a kink of the residual, e.g. where the one-way valve opens, it can jump back
+    and forth between two points inside the bracket for ever), so bisection takes over (the
+    safeguard of Press et al., Numerical Recipes, rtsafe)."""
+    return abs(newton_step) > 0.5 * step_before_last
 
 
 def _check_not_pinned(residual, x: float, ends: tuple[float, float], tolerance: float,

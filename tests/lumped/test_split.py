@@ -100,3 +100,17 @@ def test_monotone_root_finds_the_root_of_an_increasing_function(root, slope, cur
         return slope * d + curvature * d * abs(d), slope + 2 * curvature * abs(d)
     x = monotone_root(residual, root - 2e3, root + 3e3, root + 1e3, 1e3, lambda: "test")
     assert abs(x - root) <= 1e-9
+
+
+
+@pytest.mark.parametrize("root", [0.0, 0.5, -0.75])
+def test_monotone_root_leaves_a_newton_cycle_for_bisection(root):
+    """r = sign(x - c) sqrt|x - c| is increasing with its root at c, and Newton maps x to
+    2c - x: from c + 1/4 (r = 1/2, slope 1, exact in floats) a two-cycle between c +- 1/4
+    inside the bracket that never shrinks it (as Newton did across the one-way valve's
+    opening, where the slope of its flow jumps). The safeguard must bisect and find c."""
+    def residual(x):
+        d = x - root
+        return math.copysign(math.sqrt(abs(d)), d), 0.5 / math.sqrt(abs(d)) if d else math.inf
+    x = monotone_root(residual, root - 1.0, root + 2.0, root + 0.25, 1.0, lambda: "test")
+    assert abs(x - root) <= 1e-12
