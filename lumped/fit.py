@@ -196,6 +196,13 @@ def physical_bounds(buffer: BufferParameters) -> dict:
     return {key: entry_range(buffer.path, *key) for key in PHYSICAL_FITTED}
 
 
+def fit_report_path(params_path: str | Path) -> Path:
+    """The fit report beside a parameter file: ``<stem>_fit.json`` (data/buffer_fit.json,
+    data/buffer_physical_fit.json)."""
+    params_path = Path(params_path)
+    return params_path.with_name(params_path.stem + "_fit.json")
+
+
 def write_fit_report(result: FitResult, path: Path, version: str) -> None:
     """Store the fitted values and their residuals beside the parameters (JSON)."""
     payload = {

@@ -157,18 +157,22 @@ class BufferParameters:
     records: tuple[ParameterRecord, ...] = field(default=(), compare=False, repr=False)
 
     def with_values(self, updates: dict[tuple[str, str], object]) -> "BufferParameters":
-        """Return a copy with ``{(section, key): value}`` replaced, validated again."""
+        """Return a copy with ``{(section, key): value}`` replaced, validated again; an optional
+        section the copy lacks ([chambers]) is added when ``updates`` gives all of its keys."""
         sections = {}
         for (section, key), value in updates.items():
             if section not in SCHEMA or key not in SCHEMA[section][1]:
                 raise ParameterError(f"unknown parameter [{section}] {key}")
             sections.setdefault(section, {})[key] = value
         path = self.path or "<with_values>"
-        absent = sorted(name for name in sections if getattr(self, name) is None)
-        if absent:
-            raise ParameterError(f"{path}: section [{absent[0]}] is absent; it cannot be changed")
+        for name in sorted(name for name in sections if getattr(self, name) is None):
+            missing = [key for key in SCHEMA[name][1] if key not in sections[name]]
+            if missing:
+                raise ParameterError(f"{path}: section [{name}] is absent; to add it, give all "
+                                     f"of its keys (missing: {', '.join(missing)})")
         changed = {
-            name: dataclasses.replace(getattr(self, name), **values)
+            name: (SCHEMA[name][0](**values) if getattr(self, name) is None
+                   else dataclasses.replace(getattr(self, name), **values))
             for name, values in sections.items()
         }
         new = dataclasses.replace(self, **changed)

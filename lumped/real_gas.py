@@ -252,11 +252,13 @@ def column_length_m(initial_pressure_Pa: float, temperature_K: float, stroke_m: 
 
 
 def isentrope_state(initial_pressure_Pa: float, temperature_K: float,
-                    density: float) -> tuple[float, float]:
+                    density: float, entropy_drop_J_kg_K: float = 0.0) -> tuple[float, float]:
     """(pressure in Pa, temperature in K) of nitrogen compressed from (``initial_pressure_Pa``,
-    ``temperature_K``) along its isentrope to ``density`` (kg/m^3)."""
+    ``temperature_K``) along its isentrope to ``density`` (kg/m^3); with
+    ``entropy_drop_J_kg_K`` the state at that density whose specific entropy lies that much
+    below the start's (a gas that gave heat q to a wall at temperatures T: ds = -dq / T)."""
     density_kg_m3(initial_pressure_Pa, temperature_K)      # sets (and checks) the start
-    entropy = _nitrogen().smass()
+    entropy = _nitrogen().smass() - float(entropy_drop_J_kg_K)
     _nitrogen().update(_constants().DmassSmass_INPUTS,
                      _require_positive("density", density), entropy)
     return _nitrogen().p(), _nitrogen().T()

@@ -122,6 +122,9 @@ class Resolution:
     transient : TransientMeshes
     reynolds_landings : tuple of str or None
         The landings whose Reynolds numbers the report lays out (None: all).
+    bottoming_masses_kg : tuple of float
+        The vehicle masses at which the predictions section bisects each model's bottoming
+        speed (the paper's 25 t +- 40 %).
     """
     name: str
     solver: SolverMeshes
@@ -129,6 +132,7 @@ class Resolution:
     calibration: FactorMeshes
     transient: TransientMeshes
     reynolds_landings: tuple[str, ...] | None
+    bottoming_masses_kg: tuple[float, ...] = (15000.0, 20000.0, 25000.0, 30000.0, 35000.0)
 
     @property
     def is_quick(self) -> bool:
@@ -144,7 +148,7 @@ class Resolution:
             FactorMeshes((12, 8, 6), 6, (CREEPING_REYNOLDS, 10.0, 30.0),
                          (CREEPING_REYNOLDS, 1.0, 3.0, 9.0)),
             TransientMeshes(0, 6, TRANSIENT_STEPS, 5, 6, False, 5, 8),
-            ("variable_3ms", "variable_5ms"))
+            ("variable_3ms", "variable_5ms"), (20000.0, 25000.0, 30000.0))
 
     @classmethod
     def full(cls) -> Resolution:

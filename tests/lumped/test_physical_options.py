@@ -135,3 +135,21 @@ def test_the_default_network_is_the_laminar_closed_form(x, v, damper):
     assert net.p_lower_Pa - net.p_upper_Pa == pytest.approx(q / g_in + q / g_n1, rel=1e-12)
     assert net.q_inner_holes_m3_s + net.q_flow_hole_m3_s == pytest.approx(q, rel=1e-14)
     assert net.physical is None
+
+
+def test_with_values_adds_an_absent_section_only_in_full():
+    """Compressible oil switched on from the paper's file: [chambers] is added when all of its
+    keys are given, and the result equals the physical file's oil and chambers; a part of it
+    is one error naming the section and the missing keys."""
+    physical = load_buffer(PHYSICAL)
+    chambers = {("chambers", key): getattr(physical.chambers, key)
+                for key in ("lower_volume_m3", "inner_volume_m3", "upper_oil_volume_m3")}
+    oil = {("oil", "bulk_modulus_Pa"): physical.oil.bulk_modulus_Pa,
+           ("oil", "air_fraction"): physical.oil.air_fraction}
+    compressible = load_buffer().with_values({**oil, **chambers})
+    assert compressible.chambers == physical.chambers and compressible.oil == physical.oil
+    partial = dict(list(chambers.items())[:2])
+    with pytest.raises(ParameterError, match=r"section \[chambers\] is absent.*upper_oil_volume_m3"):
+        load_buffer().with_values({**oil, **partial})
+    with pytest.raises(ParameterError, match=r"needs the section \[chambers\]"):
+        load_buffer().with_values(oil)

@@ -10,7 +10,7 @@ from pathlib import Path
 from lumped import load_buffer
 from lumped.datafile import (DEFAULT_BUFFER_PATH, PHYSICAL_BUFFER_PATH, update_values,
                              writable_data_file)
-from lumped.fit import derive_and_fit, write_fit_report
+from lumped.fit import derive_and_fit, fit_report_path, write_fit_report
 
 
 def run(args: argparse.Namespace) -> int:
@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
 def _write(path: Path, derived: dict, fit) -> None:
     fitted = {key: getattr(getattr(fit.buffer, key[0]), key[1]) for key in fit.fitted}
     update_values(path, {**derived, **fitted})
-    report = path.with_name(path.stem + "_fit.json")
+    report = fit_report_path(path)
     write_fit_report(fit, report, version("hpbuffer"))
     print(f"wrote {path} and {report}")
 

@@ -27,9 +27,11 @@ import pandas as pd
 
 import lumped
 from lumped.calibration import load_calibration
+from lumped.reported import load_reported
 
 from validation.checks import (calibration as calibration_checks, cfd54 as cfd54_checks,
                                consistency as consistency_checks, passages as passages_checks,
+                               physical as physical_checks,
                                regression as regression_checks,
                                reproduction as reproduction_checks, reynolds as reynolds_checks,
                                solver as solver_checks, valve as valve_checks)
@@ -40,12 +42,16 @@ from validation.io.paths import file_sha256, project_version
 from validation.report.context import ReportContext
 from validation.report.html import render
 from validation.report.model import Outcome, Report, Section, StageTiming
-from validation.report.sections import (assumptions, buffer, cfd54, consistency, passages,
-                                        regression, reproduction, reynolds, solver)
+from validation.report.sections import (assumptions, buffer, cfd54, consistency, ladder,
+                                        passages, physical_fit, predictions, regression,
+                                        reproduction, reynolds, solver)
 from validation.resolution import Resolution
 from validation.studies import cfd54 as cfd54_study
 from validation.studies import consistency as consistency_study
+from validation.studies import ladder as ladder_study
 from validation.studies import passages as passages_study
+from validation.studies import physical_fit as physical_fit_study
+from validation.studies import predictions as predictions_study
 from validation.studies import reproduction as reproduction_study
 from validation.studies import reynolds as reynolds_study
 from validation.studies import solver_verification
@@ -116,6 +122,24 @@ def _reynolds(ctx: ReportContext):
     return reynolds_study.run(ctx.landings, ctx.resolution.reynolds_landings)
 
 
+def _ladder(ctx: ReportContext):
+    """The ladder between the project's two data files (data/buffer.toml to
+    data/buffer_physical.toml), whatever ``--params`` is."""
+    return ladder_study.run()
+
+
+def _physical_fit(ctx: ReportContext, ladder_result):
+    return physical_fit_study.run(ladder_result, load_reported(with_sources=True))
+
+
+def _predictions(ctx: ReportContext, ladder_result):
+    landing_5ms = {predictions_study.PAPER: ladder_result.landing("paper", 5.0).metrics,
+                   predictions_study.PHYSICAL: ladder_result.landing("thermal", 5.0).metrics}
+    return predictions_study.run(landing_5ms,
+                                 load_reported(with_sources=True)["landing_5ms_variable"],
+                                 masses=ctx.resolution.bottoming_masses_kg)
+
+
 def _regression(ctx: ReportContext, passages_result):
     """The stored references against today; the passages of the report reused when they are
     on the stored set's meshes (a quick report), solved on them otherwise."""
@@ -136,6 +160,11 @@ STAGES = (
     Stage("passages", passages.section, _passages, passages_checks.checks),
     Stage("cfd54", cfd54.section, _cfd54, _cfd54_checks),
     Stage("reynolds", reynolds.section, _reynolds, reynolds_checks.checks),
+    Stage("ladder", ladder.section, _ladder, physical_checks.ladder_checks),
+    Stage("physical_fit", physical_fit.section, _physical_fit,
+          physical_checks.physical_fit_checks, ("ladder",)),
+    Stage("predictions", predictions.section, _predictions, physical_checks.predictions_checks,
+          ("ladder",)),
     Stage("regression", regression.section, _regression, regression_checks.checks,
           ("passages",)),
     Stage("assumptions", assumptions.section),

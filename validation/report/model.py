@@ -23,7 +23,9 @@ class Status(str, Enum):
     UNAVAILABLE = "unavailable"
 
 
-VALIDITY_SECTIONS = ("reynolds", "cfd54")  # sections whose non-gating checks state model limits
+# sections whose non-gating checks state model limits (physical_fit: the 3 m/s targets the
+# orifice law cannot all meet)
+VALIDITY_SECTIONS = ("reynolds", "cfd54", "physical_fit")
 
 @dataclass(frozen=True)
 class Table:
