@@ -1,5 +1,7 @@
 """The touchdown speed at which each model bottoms out, against the vehicle's mass (the paper's
 25 t +- 40 %), with the landings of two ``hpbuffer sweep`` runs over it: a figure and a table.
+The bottoming speeds are the report's (validation.studies.predictions, section predictions),
+bisected here to +- 0.01 m/s.
 
     hpbuffer sweep --count 120 --out /tmp/sweep_paper.csv
     hpbuffer sweep --params data/buffer_physical.toml --count 120 --out /tmp/sweep_physical.csv
@@ -15,34 +17,14 @@ import matplotlib
 import pandas as pd
 
 import lumped
-from lumped.integration import simulate
+from lumped.datafile import PHYSICAL_BUFFER_PATH
+
+from validation.studies.predictions import MASSES_KG, bottoming_speeds
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402 (after the backend)
 
-PHYSICAL = lumped.DEFAULT_BUFFER_PATH.with_name("buffer_physical.toml")
-MASSES_KG = (15000.0, 20000.0, 25000.0, 30000.0, 35000.0)
-SPEED_RANGE_M_S = (1.0, 6.0)
-SPEED_TOLERANCE_M_S = 0.02
-
-
-def bottoms_out(buffer, v0: float, mass: float) -> bool:
-    return simulate(buffer, v0=v0, mass=mass).bottomed_out
-
-
-def bottoming_speed(buffer, mass: float) -> float:
-    """The lowest touchdown speed in SPEED_RANGE_M_S at which the landing reaches the end of
-    stroke (bisection to SPEED_TOLERANCE_M_S; NaN when none in the range does, the range's low
-    end when all do)."""
-    low, high = SPEED_RANGE_M_S
-    if not bottoms_out(buffer, high, mass):
-        return float("nan")
-    if bottoms_out(buffer, low, mass):
-        return low
-    while high - low > SPEED_TOLERANCE_M_S:
-        middle = 0.5 * (low + high)
-        low, high = (low, middle) if bottoms_out(buffer, middle, mass) else (middle, high)
-    return 0.5 * (low + high)
+RESOLUTION_M_S = 0.01   # the bracket's half width: 0.02 m/s wide
 
 
 def main() -> None:
@@ -51,8 +33,9 @@ def main() -> None:
                         help="hpbuffer sweep output of the paper model, then the physical one")
     parser.add_argument("--figure", type=Path, default=None)
     args = parser.parse_args()
-    models = {"paper model": lumped.load_buffer(), "physical model": lumped.load_buffer(PHYSICAL)}
-    speeds = {name: [bottoming_speed(buffer, m) for m in MASSES_KG]
+    models = {"paper model": lumped.load_buffer(),
+              "physical model": lumped.load_buffer(PHYSICAL_BUFFER_PATH)}
+    speeds = {name: [s.speed_m_s for s in bottoming_speeds(buffer, resolution_m_s=RESOLUTION_M_S)]
               for name, buffer in models.items()}
     print("touchdown speed (m/s) at which the landing bottoms out:")
     print("  mass (kg)      " + "  ".join(f"{m:8.0f}" for m in MASSES_KG))

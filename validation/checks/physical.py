@@ -56,13 +56,13 @@ def ladder_checks(result: LadderResult) -> tuple[Check, ...]:
                 "hole_velocity_over_bernoulli_max", landing.bernoulli_ratio_max, BERNOULLI_LIMIT,
                 "Bernoulli: a passage's mean velocity cannot exceed sqrt(2 dP / rho)", 0.0,
                 "bound"))
-        out.extend(_gas_checks(landing))
+        out.extend(gas_checks(landing))
     out.extend(_oil_checks(result))
     out.extend(_rigid_limit_checks(result))
     return tuple(out)
 
 
-def _gas_checks(landing: RungLanding) -> list[Check]:
+def gas_checks(landing: RungLanding) -> list[Check]:
     """The real gas at the maximum stroke against CoolProp's isentrope (no heat) or the second
     law's bracket (heat q per kg given to a wall cooler than the gas: ds = -dq/T with T between
     the wall's and the gas's highest temperature, so s0 - q/T_w <= s <= s0 - q/T_max)."""
@@ -151,12 +151,17 @@ def _unit(metric: str) -> str:
 
 
 def predictions_checks(result: PredictionsResult) -> tuple[Check, ...]:
-    """The physical model's 5 m/s landing against the paper's about 100 MPa and 10 g
-    (non-gating: the paper's two numbers disagree with each other, docs/model.md, section 5)."""
+    """Every bisection landing ran (gating), and the physical model's 5 m/s landing against
+    the paper's about 100 MPa and 10 g (non-gating: the paper's two numbers disagree with each
+    other, docs/model.md, section 5)."""
+    failed = [f"{model} at {s.mass_kg:g} kg: {s.error}" for model, speeds in result.bottoming.items()
+              for s in speeds if s.error]
+    out = [make_check("predictions.bisection_failures", "landings that failed", len(failed), 0,
+                      "every landing of the bisection runs (a failure is never a verdict)", 0,
+                      "absolute", note="; ".join(failed))]
     metrics = result.landing_5ms[PHYSICAL]
     note = (f"bottomed out: {metrics.bottomed_out} (stroke {metrics.stroke_max_m:.4f} m); the "
             "paper's 100 MPa and 10 g disagree with each other")
-    out = []
     for metric, reported, unit in LIMITS_5MS:
         value, where = result.reported[reported]
         out.append(make_check(f"physical_5ms_variable.{metric}", metric,
