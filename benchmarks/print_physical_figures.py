@@ -1,6 +1,7 @@
 """The numbers of docs/model.md, "Physical model": the real gas at the paper's 0.203 m, the gas
-column derived again from the paper's two reported pairs, the force's rise at touchdown with
-compressible oil, and the model's rungs at 3 and 5 m/s.
+column derived again from the paper's two reported pairs and the force's rise at touchdown with
+compressible oil (the fidelity ladder at 3 and 5 m/s is the report's section ``ladder``,
+validation/studies/ladder.py).
 
     .venv/bin/python benchmarks/print_physical_figures.py
 """
@@ -91,33 +92,11 @@ def force_rise(paper, physical) -> None:
         print(f"  {label:18s} peak {f_peak / 1e3:7.1f} kN at {t_peak * 1e3:6.2f} ms")
 
 
-def rungs(paper, physical) -> None:
-    """The paper model, then its dimensions with each option switched on in turn, then the
-    physical model with its own (refitted) dimensions."""
-    on_paper = physical.with_values(paper_dimensions(paper))
-    steps = {
-        "paper model": paper,
-        "+ compressible oil": on_paper.with_values({("passages", "law"): "laminar",
-                                                    **POLYTROPE}),
-        "+ real gas (tau 5 s)": on_paper.with_values({("passages", "law"): "laminar"}),
-        "+ orifice law (all on)": on_paper,
-        "physical model (refit)": physical,
-    }
-    keys = ("stroke_max_m", "t_stroke_max_s", "force_max_N", "t_force_max_s", "p_gas_max_Pa",
-            "p_lower_max_Pa", "overload_max_g", "energy_residual", "bottomed_out")
-    for v0 in (3.0, 5.0):
-        print(f"rungs at {v0} m/s: " + ", ".join(keys))
-        for name, buffer in steps.items():
-            m = simulate(buffer, v0=v0).metrics.as_dict()
-            print(f"  {name:24s} " + " ".join(f"{m[k]:.5g}" for k in keys))
-
-
 def main() -> None:
     paper, physical = lumped.load_buffer(), lumped.load_buffer(PHYSICAL)
     gas_at_the_reported_stroke(paper, physical)
     gas_column_from_the_pairs(paper, physical)
     force_rise(paper, physical)
-    rungs(paper, physical)
 
 
 if __name__ == "__main__":

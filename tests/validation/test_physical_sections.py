@@ -156,3 +156,21 @@ def test_the_ladder_passes_its_checks_and_reproduces_the_stored_fit():
     for rung in ("paper", "thermal"):
         assert not result.landing(rung, 3.0).metrics.bottomed_out
         assert result.landing(rung, 5.0).metrics.bottomed_out
+
+
+def test_a_landing_that_fails_first_is_run_again_longer(monkeypatch):
+    """The first call's landings all fail (a table with only the error column, as
+    simulate_many gives it); the retry with a longer t_end decides."""
+    calls = []
+
+    def flaky(buffer, cases):
+        calls.append(cases["t_end"].to_numpy().copy())
+        if len(calls) % 2:
+            return pd.DataFrame({"error": "t_end ends before the maximum stroke"},
+                                index=cases.index)
+        return pd.DataFrame({"bottomed_out": cases["v0"] > 3.0, "error": ""}, index=cases.index)
+    monkeypatch.setattr(lumped, "simulate_many", flaky)
+    found = predictions.bottoming_speeds(PAPER, masses=(25000.0,))
+    assert found[0].status == predictions.BRACKETED and not found[0].error
+    assert found[0].low_m_s < 3.0 <= found[0].high_m_s
+    assert calls[1][0] == pytest.approx(predictions.RETRY_FACTOR * calls[0][0])

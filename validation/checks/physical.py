@@ -29,7 +29,7 @@ SECOND_LAW_TOLERANCE = 1e-6
 TOUCHDOWN_TOLERANCE = 1e-9
 RIGID_LIMIT_TOLERANCE = 1e-3
 """The stiff oil's headline metrics against the rigid rung's: the oil's compression shrinks as
-1/K (6.6e-5 of the force at 1e4 K; the compressible rung itself differs by 3-29 %)."""
+1/K (6.4e-5 of the force at 1e4 K; the compressible rung itself differs by 3-29 %)."""
 ORIFICE_RUNGS = rungs_from("orifice")
 LIMITS_5MS = (("p_lower_max_Pa", "p_oil_max_Pa", "Pa"), ("overload_max_g", "overload_max_g", "g"))
 """(model metric, reported metric of [landing_5ms_variable], unit) compared at 5 m/s."""

@@ -28,14 +28,15 @@ SPEED_RANGE_M_S = (1.0, 6.0)
 SPEED_RESOLUTION_M_S = 0.1
 """Bisection ends once the bracket is at most twice this wide: its midpoint is within this of
 the bottoming speed."""
-BISECTION_RTOL = 1.0e-5
+BISECTION_RTOL = 1.0e-6
 """The bisection's tolerance (both models): it decides only whether a landing reaches the end
-of stroke, and at 1e-5 the physical model's stroke lies within 2e-7 m of its stroke at the
-default 1e-7, at 0.7 of the cost of 1e-6 (a test keeps the verdicts equal)."""
+of stroke, and at 1e-6 the physical model's stroke lies within 1e-7 m of its stroke at the
+default 1e-7 (a test keeps the verdicts equal); at 1e-5 its spool chatters numerically on its
+seat (more than 5000 contacts at 1.47 m/s, 30 t)."""
 COMPRESSION_TIME_FACTOR = 4.0
 """A landing runs to this times stroke_end / v0 (the compression ends well before: the
-recovery after it costs but decides nothing); one that has not turned by then runs again to
-RETRY_FACTOR times that."""
+recovery after it costs but decides nothing); one that fails (most often: not turned by then)
+runs again to RETRY_FACTOR times that at the model's default tolerance."""
 RETRY_FACTOR = 4.0
 NONE_IN_RANGE = "none in range"      # no landing of the range bottoms out
 ALL_IN_RANGE = "all in range"        # even the slowest landing of the range bottoms out
@@ -73,22 +74,32 @@ def _bottoms_out(buffer: BufferParameters, speeds: list[float], masses: list[flo
                  rtol: float) -> tuple[list[bool], list[str]]:
     """Whether each (v0, mass) landing bottoms out, and its error ('' if it ran): one
     simulate_many call, the landings that failed (most often: not turned by their t_end) once
-    more with a longer t_end."""
+    more with a longer t_end at the model's default tolerance."""
     stroke_end = buffer.cylinders.stroke_end_m
     t_end = [COMPRESSION_TIME_FACTOR * stroke_end / v for v in speeds]
-    rows = _landings(buffer, speeds, masses, t_end, rtol)
-    failed = [i for i, error in enumerate(rows[ERROR_COLUMN]) if error]
+    verdicts = _verdicts(_landings(buffer, speeds, masses, t_end, rtol))
+    failed = [i for i, (_, error) in enumerate(verdicts) if error]
     if failed:
-        again = _landings(buffer, [speeds[i] for i in failed], [masses[i] for i in failed],
-                          [RETRY_FACTOR * t_end[i] for i in failed], rtol)
-        rows.iloc[failed] = again.to_numpy()
-    errors = [str(e) for e in rows[ERROR_COLUMN]]
-    return [bool(b) and not e for b, e in zip(rows["bottomed_out"], errors)], errors
+        again = _verdicts(_landings(buffer, [speeds[i] for i in failed],
+                                    [masses[i] for i in failed],
+                                    [RETRY_FACTOR * t_end[i] for i in failed], math.nan))
+        for i, verdict in zip(failed, again):
+            verdicts[i] = verdict
+    return [b for b, _ in verdicts], [e for _, e in verdicts]
 
 
 def _landings(buffer, speeds, masses, t_end, rtol) -> pd.DataFrame:
+    """simulate_many of the (v0, mass, t_end) cases at ``rtol`` (NaN: the model's default)."""
     cases = pd.DataFrame({"v0": speeds, "mass": masses, "t_end": t_end, "rtol": rtol})
-    return lumped.simulate_many(buffer, cases).reset_index(drop=True)
+    return lumped.simulate_many(buffer, cases)
+
+
+def _verdicts(rows: pd.DataFrame) -> list[tuple[bool, str]]:
+    """(bottomed out, error) of each row of simulate_many (a failed row has only its error;
+    a table of failed rows has no metric columns at all)."""
+    errors = [str(e) if isinstance(e, str) else "" for e in rows[ERROR_COLUMN]]
+    bottomed = rows["bottomed_out"] if "bottomed_out" in rows else [False] * len(rows)
+    return [(bool(b) and not e, e) for b, e in zip(bottomed, errors)]
 
 
 def bottoming_speeds(buffer: BufferParameters, masses=MASSES_KG, speed_range=SPEED_RANGE_M_S,
