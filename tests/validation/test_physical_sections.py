@@ -15,9 +15,10 @@ from lumped.datafile import PHYSICAL_BUFFER_PATH
 from lumped.integration import simulate
 from lumped.parameters import SCHEMA
 from lumped.real_gas import density_kg_m3, gas_properties, isentrope_state, pressure_Pa
+from lumped.reported import load_reported
 
 from validation.checks.physical import gas_checks, ladder_checks
-from validation.studies import ladder, predictions
+from validation.studies import ladder, physical_fit, predictions
 from validation.studies.ladder import GasAtMaxStroke, RungLanding
 
 PAPER, PHYSICAL = load_buffer(), load_buffer(PHYSICAL_BUFFER_PATH)
@@ -145,8 +146,6 @@ def test_the_ladder_passes_its_checks_and_reproduces_the_stored_fit():
     """Every rung's landings (about 20 s): the gating checks pass, the physical model's 3 m/s
     residuals equal those hpbuffer fit stored, and at 25 t both models stop within the stroke
     at 3 m/s and bottom out at 5 m/s."""
-    from lumped.reported import load_reported
-    from validation.studies import physical_fit
     result = ladder.run(PAPER, PHYSICAL)
     failed = [c for c in ladder_checks(result) if c.gating and not c.passed]
     assert not failed, failed

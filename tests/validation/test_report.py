@@ -28,7 +28,7 @@ from validation.report.sections import buffer
 
 ROOT = Path(__file__).resolve().parents[2]
 SECTIONS = ("buffer", "reproduction", "consistency", "solver", "passages", "cfd54", "reynolds",
-            "regression", "assumptions")
+            "ladder", "physical_fit", "predictions", "regression", "assumptions")
 SUMMARY_KEYS = {"name", "quantity", "value", "reference", "reference_source", "tolerance",
                 "passed"}
 # One check (or name prefix) of each kind the report must carry: the paper's numbers, the
@@ -47,6 +47,10 @@ REQUIRED_CHECKS = (
     "reynolds_at_stroke_max_variable_3ms_inner_holes",
     "regression.lumped_landings.variable_3ms.stroke_max_m",
     "independent.variable_3ms.stroke_max_m",
+    "ladder.thermal_3ms.energy_residual", "ladder.real_gas_3ms.p_gas_at_max_stroke_Pa",
+    "ladder.thermal_5ms.p_gas_second_law_high_Pa", "ladder.oil_3ms.t_first_force_peak_s",
+    "ladder.rigid_oil_limit.force_max_N", "physical_3ms_variable.force_max_N",
+    "predictions.bisection_failures", "physical_5ms_variable.p_lower_max_Pa",
 )
 
 
@@ -55,7 +59,8 @@ def test_quick_report_writes_html_summary_and_csv(quick_report):
     out, summary = quick_report.out, quick_report.summary  # its time is benchmarked (README)
     assert (out / "index.html").is_file() and (out / "checks.csv").is_file()
     for name in ("parameters", "reproduction", "passages", "solver_convergence",
-                 "reynolds_variable_3ms", "assumed_parameters"):
+                 "reynolds_variable_3ms", "assumed_parameters", "ladder_3ms", "ladder_5ms",
+                 "physical_fit_targets", "bottoming_speed", "predictions_5ms"):
         assert len(pd.read_csv(out / f"{name}.csv")) > 0, name
     assert [s["key"] for s in summary["sections"]] == list(SECTIONS)
 

@@ -66,8 +66,8 @@ class PhysicalFitResult:
     fit_report_path : str
     physical : LandingMetrics
         The physical model's 3 m/s landing (the ladder's).
-    bernoulli_ratio_max : float
-        Its largest passage velocity over the Bernoulli speed.
+    bernoulli_ratio_max, paper_bernoulli_ratio_max : float
+        Its and the paper model's largest passage velocity over the Bernoulli speed.
     efficiency_needed : float
         The efficiency bound at the paper's own stroke and force, (1/2 m v0^2 + m g s) / (F s)
         (lumped.metrics.efficiency_bound): the least efficiency a buffer needs to meet both.
@@ -77,6 +77,7 @@ class PhysicalFitResult:
     fit_report_path: str
     physical: LandingMetrics
     bernoulli_ratio_max: float
+    paper_bernoulli_ratio_max: float
     efficiency_needed: float
 
 
@@ -104,7 +105,8 @@ def run(ladder: LadderResult, reported: dict) -> PhysicalFitResult:
     report = load_fit_report(path)
     stored = report.get("residuals_in_tolerances", {})
     landing = ladder.landing(PHYSICAL_RUNG, TOUCHDOWN_SPEED_M_S)
-    paper_model = ladder.landing(PAPER_RUNG, TOUCHDOWN_SPEED_M_S).metrics
+    paper = ladder.landing(PAPER_RUNG, TOUCHDOWN_SPEED_M_S)
+    paper_model = paper.metrics
     plant = build_plant(load_buffer(PHYSICAL_BUFFER_PATH))   # its masses and g
     targets = reported[TARGET_LANDING]
     rows = []
@@ -118,4 +120,4 @@ def run(ladder: LadderResult, reported: dict) -> PhysicalFitResult:
     needed = efficiency_bound(plant, TOUCHDOWN_SPEED_M_S, targets["stroke_max_m"][0],
                               targets["force_max_N"][0])
     return PhysicalFitResult(tuple(rows), report, str(path), landing.metrics,
-                             landing.bernoulli_ratio_max, needed)
+                             landing.bernoulli_ratio_max, paper.bernoulli_ratio_max, needed)

@@ -59,8 +59,9 @@ def section(ctx, outcomes) -> Section:
         f"It is physically consistent: its largest passage velocity is "
         f"{result.bernoulli_ratio_max:.3f} of the Bernoulli speed sqrt(2 dP / rho) (the fit "
         f"stored {report.get('hole_velocity_over_bernoulli_max', float('nan')):.3f}; the paper "
-        "model's laminar holes exceed it 13-fold, section ladder). The comparisons with the "
-        "paper do not gate: what the orifice law cannot meet is a limit of the model.",
+        f"model's laminar passages reach {result.paper_bernoulli_ratio_max:.1f} times it). The "
+        "comparisons with the paper do not gate: what the orifice law cannot meet is a limit "
+        "of the model.",
     )
     table = Table("physical_fit_targets", "The 3 m/s targets: paper, paper model, physical model",
                   targets_frame(result))
