@@ -35,6 +35,19 @@ import scipy.sparse.linalg as spla
 
 # Below this many unknowns the LU is as fast as the Krylov solve and is used (about 20,000 cells).
 DIRECT_MAX_UNKNOWNS = 60_000
+# The LU of a nearly symmetric saddle-point Jacobian (weak convection: ||A - A^T||_F / ||A||_F
+# at most this) is taken of the regularised, quasi-definite [[A, G], [D, -eps S]] with a
+# symmetric minimum-degree ordering and no pivoting (``QuasiDefiniteSolver``): on the creeping
+# 9,510-cell orifice 1.48 M nonzeros in L + U against 3.83 M with COLAMD.
+QUASI_DEFINITE_MAX_ASYMMETRY = 1e-2
+# eps, relative to the lumped Schur diagonal S = diag(D diag(A)^-1 G) of each pressure row.
+QUASI_DEFINITE_REGULARISATION = 1e-8
+# Iterative refinement of each solve against the exact matrix: the componentwise backward
+# error max |b - J x| / (|J| |x| + |b|) (Oettli & Prager 1964) it must reach, and the
+# refinement steps allowed before the plain LU takes over (9,510-cell creeping orifice:
+# 3.5e-2, 8.3e-6, 2.0e-9, 4.8e-13 after 0-3 steps).
+REFINEMENT_RTOL = 1e-12
+REFINEMENT_MAX_STEPS = 8
 # GMRES only while convection is weak: ||A - A^T||_F / ||A||_F of the momentum block at most
 # this (hole Re 10 on 24 cells per radius: 6.5e-3, 98 iterations; Re 40: 6.2e-2, no
 # convergence in 300, the lumped-mass Schur approximation ignores convection).
@@ -67,9 +80,12 @@ def factorise(jac: sp.spmatrix):
         From SuperLU when the matrix is singular.
     """
     jac = sp.csc_matrix(jac)
-    if jac.shape[0] <= DIRECT_MAX_UNKNOWNS or not _has_pyamg():
-        return direct_factorise(jac)
     n_velocity = saddle_point_split(jac)
+    if jac.shape[0] <= DIRECT_MAX_UNKNOWNS or not _has_pyamg():
+        if (n_velocity is not None
+                and momentum_asymmetry(jac, n_velocity) <= QUASI_DEFINITE_MAX_ASYMMETRY):
+            return QuasiDefiniteSolver(jac, n_velocity)
+        return direct_factorise(jac)
     if (n_velocity is None or momentum_asymmetry(jac, n_velocity) > KRYLOV_MAX_ASYMMETRY
             or diagonal_excess(jac, n_velocity) > KRYLOV_MAX_DIAGONAL_EXCESS):
         return direct_factorise(jac)
@@ -116,6 +132,79 @@ def diagonal_excess(jac: sp.spmatrix, n_velocity: int) -> float:
     diag = np.abs(a.diagonal())
     off = np.asarray(abs(a).sum(axis=1)).ravel() - diag
     return float(np.median(np.clip((diag - off) / diag, 0.0, None)))
+
+
+def lumped_schur_diagonal(jac: sp.spmatrix, n_velocity: int) -> np.ndarray:
+    """diag(D diag(A)^-1 G) of the saddle-point matrix [[A, G], [D, 0]] (1 where it is 0): a
+    lumped pressure mass matrix, about V / mu per cell."""
+    jac = sp.csr_matrix(jac)
+    a_diag = jac[:n_velocity, :n_velocity].diagonal()
+    grad = jac[:n_velocity, n_velocity:].tocsr()
+    div = jac[n_velocity:, :n_velocity].tocsr()
+    schur = np.asarray(div.multiply(grad.T.tocsr()) @ (1.0 / a_diag)).ravel()
+    return np.where(schur != 0.0, schur, 1.0)
+
+
+class QuasiDefiniteSolver:
+    """Sparse LU of a regularised saddle-point matrix, refined against the exact one.
+
+    J = [[A, G], [D, 0]] with A nearly symmetric and D = G^T (weak convection) becomes
+    J_eps = [[A, G], [D, -eps S]] (S: :func:`lumped_schur_diagonal`, its sign taken so that
+    D A^-1 G + eps S keeps one sign), a quasi-definite matrix: every symmetric ordering has
+    stable pivots (Vanderbei 1995, SIAM J. Optim. 5, 100), so SuperLU may take a minimum-degree
+    ordering of J + J^T with diagonal pivots, which fills far less than COLAMD with partial
+    pivoting. Each solve refines x against the exact J (x += J_eps^-1 (b - J x)) until the
+    componentwise backward error max |b - J x| / (|J| |x| + |b|) is at most REFINEMENT_RTOL
+    (eps = 1e-8: each step gains three to four digits). If
+    the factorisation fails or the refinement stalls, the plain LU (``direct_factorise``) of
+    J takes over, so the answer is always that of J.
+
+    Attributes
+    ----------
+    fell_back : bool
+        True once the plain LU took over.
+    refinements : list of int
+        Refinement steps of each solve.
+    """
+
+    def __init__(self, jac: sp.csc_matrix, n_velocity: int,
+                 regularisation: float = QUASI_DEFINITE_REGULARISATION):
+        self.jac = sp.csr_matrix(jac)
+        self._abs_jac = abs(self.jac)
+        self.refinements: list[int] = []
+        self.fell_back = False
+        self._lu = None
+        schur = lumped_schur_diagonal(self.jac, n_velocity)
+        shift = np.zeros(self.jac.shape[0])
+        shift[n_velocity:] = -regularisation * schur
+        try:
+            self._qd = spla.splu(sp.csc_matrix(jac + sp.diags(shift)),
+                                 permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
+                                 options={"SymmetricMode": True})
+        except RuntimeError:
+            self._fall_back()
+
+    def _fall_back(self):
+        self.fell_back = True
+        self._qd = None
+        self._lu = direct_factorise(self.jac)
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """x with ``jac @ x = rhs`` to the backward error REFINEMENT_RTOL (componentwise)."""
+        if self._lu is not None:
+            return self._lu.solve(rhs)
+        x = self._qd.solve(rhs)
+        for step in range(REFINEMENT_MAX_STEPS + 1):
+            residual = rhs - self.jac @ x
+            if not np.all(np.isfinite(residual)):
+                break
+            scale = self._abs_jac @ np.abs(x) + np.abs(rhs)
+            if np.all(np.abs(residual) <= REFINEMENT_RTOL * scale):
+                self.refinements.append(step)
+                return x
+            x = x + self._qd.solve(residual)
+        self._fall_back()
+        return self._lu.solve(rhs)
 
 
 def _has_pyamg() -> bool:

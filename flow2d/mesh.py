@@ -18,7 +18,6 @@ from dataclasses import dataclass, replace
 from enum import Enum
 
 import numpy as np
-from scipy.optimize import brentq
 
 from flow2d.errors import MeshError, MeshSizeError
 from flow2d.geometry import Profile
@@ -58,7 +57,24 @@ def _geometric_ratio(cells: int, length_m: float, first_m: float) -> float:
             first_m * (q**cells - 1.0) / (q - 1.0) - length_m
 
     q_max = max(length_m / first_m, 1.0 + 1e-9) ** (1.0 / max(cells - 1, 1)) + 1e-9
-    return float(brentq(excess, 1e-6, q_max, xtol=1e-14))
+    return _bisect(excess, 1e-6, q_max, 1e-14)
+
+
+def _bisect(function, low: float, high: float, tolerance: float) -> float:
+    """A root of ``function`` in [low, high] (opposite signs at the ends) by bisection, to
+    ``tolerance`` in the argument (scipy.optimize is not loaded for it: it costs a tenth of a
+    second at every start of ``hpbuffer orifice``)."""
+    f_low = function(low)
+    while high - low > tolerance:
+        middle = 0.5 * (low + high)
+        f_middle = function(middle)
+        if f_middle == 0.0:
+            return middle
+        if (f_middle < 0.0) == (f_low < 0.0):
+            low, f_low = middle, f_middle
+        else:
+            high = middle
+    return 0.5 * (low + high)
 
 
 def graded_points(start_m: float, end_m: float, interval: Interval) -> np.ndarray:

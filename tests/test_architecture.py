@@ -33,7 +33,16 @@ LOCAL_IMPORT_ALLOWED = {
     "sympy": "symbolic sources of the manufactured solution, derived only when it is built",
     "numpy": "one quadrature of lumped.passages: its names and scalar laws load without numpy "
              "(the CLI's parser reads the passage names)",
+    "scipy.special": "Bessel functions of Szymanski's start-up series (validation.references."
+                     "formulas), loaded only by it: `hpbuffer orifice` imports that module for "
+                     "the closed-form resistances and would pay 0.1 s at every start",
 }
+
+
+def local_import_allowed(target: str) -> bool:
+    """True when ``target`` is an allow-listed package or a module of one (a dotted entry such
+    as ``scipy.special`` allows that subpackage alone)."""
+    return any(target == name or target.startswith(name + ".") for name in LOCAL_IMPORT_ALLOWED)
 FORBIDDEN_LAYERS = {"lumped": ("flow2d", "validation"), "flow2d": ("validation",)}
 COMMENTED_PACKAGES = ("validation",)  # where each function-local import states its reason
 
@@ -195,7 +204,7 @@ def test_no_private_name_of_another_module_is_imported():
 
 def test_function_local_imports_only_of_the_allowed_optional_packages():
     bad = [f"{i.source}:{i.line} imports {i.target} inside a function" for i in IMPORTS
-           if i.local and i.target.split(".")[0] not in LOCAL_IMPORT_ALLOWED]
+           if i.local and not local_import_allowed(i.target)]
     assert not bad, "\n".join(bad)
 
 

@@ -15,17 +15,23 @@ from flow2d.solver import Problem
 
 # Chambers of the orifice case, in hole radii, when not given.
 CHAMBER_SIZE_IN_HOLE_RADII = 10.0
+# Largest axial cell of the downstream chamber, in cells across the hole radius: its cells grow
+# geometrically from the hole's exit up to this size (a/n each) and stay uniform beyond, so a
+# jet keeps a resolution that scales with the mesh (never reached within ten hole radii, the
+# default chamber: there the growth ends at about 20 a/n).
+DOWNSTREAM_MAX_CELL_IN_HOLE_CELLS = 32.0
 
 
 def orifice_case(radius_m: float, length_m: float, flow_rate_m3_s: float, *,
                  viscosity_Pa_s: float, density_kg_m3: float,
                  chamber_radius_m: float | None = None, chamber_length_m: float | None = None,
                  refine: int = 0, cells_per_radius: int | None = None,
-                 inlet_profile: InletProfile = InletProfile.DEVELOPED) -> Case:
+                 inlet_profile: InletProfile = InletProfile.DEVELOPED,
+                 downstream_length_m: float | None = None) -> Case:
     """Chamber - hole - chamber: a round hole of radius a and length L between two chambers.
 
     The upstream chamber spans z in [-Lc, 0], the hole [0, L], the downstream chamber
-    [L, L + Lc], all from the axis; chambers have radius Rc > a. Boundaries: ``inlet``
+    [L, L + Ld] (Ld = Lc unless given), all from the axis; chambers have radius Rc > a. Boundaries: ``inlet``
     (z = -Lc, given flow rate), ``outlet`` (z = L + Lc, p = 0), ``hole_wall`` (r = a),
     ``wall`` (plate faces and chamber walls), ``axis``. Planes: ``inlet_plane``,
     ``outlet_plane``, ``hole_inlet``, ``hole_outlet``, ``hole_mid`` (the Re reference).
@@ -46,6 +52,11 @@ def orifice_case(radius_m: float, length_m: float, flow_rate_m3_s: float, *,
         Cells across the hole radius (overrides ``refine``).
     inlet_profile : InletProfile
         ``developed`` (default) or ``plug``.
+    downstream_length_m : float, optional
+        Ld, the downstream chamber's length in m (default Lc): a jet at hole Re ~ 1e3 needs
+        tens of hole radii (``flow2d.continuation.solve_with_downstream_length`` finds it).
+        Its axial cells grow from the hole's exit up to DOWNSTREAM_MAX_CELL_IN_HOLE_CELLS
+        hole cells and stay uniform beyond.
     """
     a = require_positive("radius_m", radius_m)
     length = require_positive("length_m", length_m)
@@ -54,31 +65,39 @@ def orifice_case(radius_m: float, length_m: float, flow_rate_m3_s: float, *,
                           else CHAMBER_SIZE_IN_HOLE_RADII * a)
     lc = require_positive("chamber_length_m", chamber_length_m if chamber_length_m is not None
                           else CHAMBER_SIZE_IN_HOLE_RADII * a)
+    ld = require_positive("downstream_length_m", downstream_length_m
+                          if downstream_length_m is not None else lc)
     if rc <= a:
         raise CaseError(f"chamber_radius_m={rc} must exceed the hole radius radius_m={a}")
     fluid = checked_fluid(viscosity_Pa_s, density_kg_m3)
     n = cells_per_radius_at(refine, cells_per_radius)
+    z_iv, r_iv, breaks = orifice_intervals(a, length, rc, lc, n, ld, with_breaks=True)
+    end = length + ld
     profile = Profile(
-        blocks=(Block(-lc, 0.0, 0.0, rc), Block(0.0, length, 0.0, a), Block(length, length + lc, 0.0, rc)),
-        segments=(Segment("inlet", -lc, 0.0, -lc, rc), Segment("outlet", length + lc, 0.0, length + lc, rc),
-                  Segment("hole_wall", 0.0, a, length, a)))
-    z_iv, r_iv = orifice_intervals(a, length, rc, lc, n)
+        blocks=(Block(-lc, 0.0, 0.0, rc), Block(0.0, length, 0.0, a), Block(length, end, 0.0, rc)),
+        segments=(Segment("inlet", -lc, 0.0, -lc, rc), Segment("outlet", end, 0.0, end, rc),
+                  Segment("hole_wall", 0.0, a, length, a)),
+        breaks_z_m=breaks)
     mesh = build_mesh(profile, z_iv, r_iv)
     conditions = {"inlet": Inlet(q, InletProfile(inlet_profile)), "outlet": Outlet(0.0),
                   "wall": Wall(), "hole_wall": Wall(), "axis": Axis()}
-    planes = {"inlet_plane": -lc, "outlet_plane": length + lc, "hole_inlet": 0.0,
+    planes = {"inlet_plane": -lc, "outlet_plane": end, "hole_inlet": 0.0,
               "hole_outlet": length, "hole_mid": nearest_node_line(mesh.z_nodes_m, 0.5 * length)}
     params = dict(radius_m=a, length_m=length, flow_rate_m3_s=q, chamber_radius_m=rc,
                   chamber_length_m=lc, viscosity_Pa_s=fluid.viscosity_Pa_s,
-                  density_kg_m3=fluid.density_kg_m3, cells_per_radius=n)
+                  density_kg_m3=fluid.density_kg_m3, cells_per_radius=n,
+                  downstream_length_m=ld)
     return Case("orifice", Problem(mesh, conditions, fluid), MappingProxyType(planes), "hole_mid",
                 MappingProxyType(params), profile)
 
 
-def orifice_intervals(a: float, length: float, rc: float, lc: float, n: int):
+def orifice_intervals(a: float, length: float, rc: float, lc: float, n: int,
+                      ld: float | None = None, with_breaks: bool = False):
     """(z intervals, r intervals) of the orifice mesh of hole radius ``a``, length ``length``,
-    chambers ``rc`` x ``lc`` (m) and ``n`` cells across the hole radius: near-uniform cells in
-    the hole, geometric growth away.
+    chambers ``rc`` x ``lc`` (m), a downstream chamber ``ld`` long (m, default ``lc``) and ``n``
+    cells across the hole radius: near-uniform cells in the hole, geometric growth away (in
+    the downstream chamber up to DOWNSTREAM_MAX_CELL_IN_HOLE_CELLS a / n, uniform beyond: the
+    extra z line between the two parts is returned third with ``with_breaks``).
 
     The re-entrant corners make the resistance converge at first order whatever the grading
     (Stokes corner flow u ~ rho^0.54, Moffatt 1964), so cells are spent evenly over the hole,
@@ -96,16 +115,35 @@ def orifice_intervals(a: float, length: float, rc: float, lc: float, n: int):
     h_end = min(pts[1] - pts[0], h_wall)
     n_up = geometric_cells(lc, h_end, growth)
     n_out = geometric_cells(rc - a, h_wall, growth)
-    z_iv = [Interval(n_up, last_size_m=h_end), z_hole, Interval(n_up, first_size_m=h_end)]
+    down, breaks = _downstream_intervals(lc if ld is None else ld, h_end, growth,
+                                         DOWNSTREAM_MAX_CELL_IN_HOLE_CELLS * a / n)
+    z_iv = [Interval(n_up, last_size_m=h_end), z_hole, *down]
     r_iv = [r_hole, Interval(n_out, first_size_m=h_wall)]
+    if with_breaks:
+        return z_iv, r_iv, tuple(length + b for b in breaks)
     return z_iv, r_iv
+
+
+def _downstream_intervals(ld: float, first_m: float, growth: float, max_cell_m: float):
+    """Intervals of a downstream chamber ``ld`` long (m): a geometric progression from
+    ``first_m`` by ``growth``; where it would pass ``max_cell_m`` it stops at the last cell
+    below that size and uniform cells of at most ``max_cell_m`` fill the rest. Returns the
+    intervals and the break (m from the chamber's start) between the two parts, if any."""
+    grown = math.floor(1.0 + math.log(max_cell_m / first_m) / math.log(growth))
+    grown_m = first_m * (growth**grown - 1.0) / (growth - 1.0)
+    if grown < 2 or grown_m >= ld - max_cell_m:
+        return [Interval(geometric_cells(ld, first_m, growth), first_size_m=first_m)], ()
+    return [Interval(grown, first_size_m=first_m),
+            Interval(math.ceil((ld - grown_m) / max_cell_m - 1e-9))], (grown_m,)
 
 
 def orifice_cells(radius_m: float, length_m: float, cells_per_radius: int,
                   chamber_radius_m: float | None = None,
-                  chamber_length_m: float | None = None) -> int:
+                  chamber_length_m: float | None = None,
+                  downstream_length_m: float | None = None) -> int:
     """Cells (active and blocked) of the mesh :func:`orifice_case` builds, counted from its
-    intervals before any mesh array exists; chambers default to ten hole radii.
+    intervals before any mesh array exists; chambers default to ten hole radii, the
+    downstream one to the upstream one's length.
 
     Raises
     ------
@@ -118,5 +156,7 @@ def orifice_cells(radius_m: float, length_m: float, cells_per_radius: int,
     z_iv, r_iv = orifice_intervals(a, require_positive("length_m", length_m),
                                     require_positive("chamber_radius_m", rc),
                                     require_positive("chamber_length_m", lc),
-                                    cells_per_radius_at(0, cells_per_radius))
+                                    cells_per_radius_at(0, cells_per_radius),
+                                    None if downstream_length_m is None else
+                                    require_positive("downstream_length_m", downstream_length_m))
     return check_mesh_size(interval_cells(z_iv), interval_cells(r_iv))

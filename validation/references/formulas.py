@@ -11,7 +11,6 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from scipy.special import j0, j1, jn_zeros
 
 CREEPING_REYNOLDS = 0.1
 """A Reynolds number low enough for the creeping-flow references (Sampson, Dagan et al., the
@@ -84,6 +83,8 @@ def szymanski_startup_velocity(r_m, time_s: float, radius_m: float, pressure_gra
         u in m/s at the radii ``r_m``.
     """
 
+    from scipy.special import j0, j1, jn_zeros  # Bessel functions: loaded only by this series
+
     lam = jn_zeros(0, int(terms))
     x = np.asarray(r_m, dtype=float)[..., None] / radius_m
     tau = viscosity_Pa_s * time_s / (density_kg_m3 * radius_m**2)
@@ -101,6 +102,8 @@ def szymanski_startup_flow_rate(time_s: float, radius_m: float, pressure_gradien
     Q(t) = (pi G a^4 / 8 mu) - (4 pi G a^4 / mu) sum_n exp(-l_n^2 nu t / a^2) / l_n^4, using
     integral_0^1 x J0(l x) dx = J1(l) / l (and sum 1 / l_n^4 = 1/32, so Q(0) = 0).
     """
+
+    from scipy.special import jn_zeros  # Bessel zeros: loaded only by this series
 
     lam = jn_zeros(0, int(terms))
     tau = viscosity_Pa_s * time_s / (density_kg_m3 * radius_m**2)
