@@ -20,13 +20,25 @@ def register(subparsers) -> None:
     parser.add_argument("--chamber-length", type=float, metavar="M",
                         help="chamber length, m (default: flow2d.cases.CHAMBER_SIZE_IN_HOLE_RADII "
                              "hole radii)")
+    parser.add_argument("--downstream-length", type=float, metavar="M",
+                        help="downstream chamber length, m (default: --chamber-length; with "
+                             "--reynolds: doubled from it until R changes by < 0.2 %% when "
+                             "doubled)")
     add_oil_options(parser)
-    parser.add_argument("--flow-rate", type=float, required=True, metavar="M3_S",
-                        help="volume flow rate, m^3/s")
+    flow = parser.add_mutually_exclusive_group(required=True)
+    flow.add_argument("--flow-rate", type=float, metavar="M3_S", help="volume flow rate, m^3/s")
+    flow.add_argument("--reynolds", metavar="LIST",
+                      help="hole Reynolds numbers rho V 2a / mu, increasing, comma-separated "
+                           "(e.g. 1,10,100,300,1000,2000): the discharge coefficient C_d(Re) by "
+                           "continuation, with Roache's GCI per point (three meshes)")
+    parser.add_argument("--csv", metavar="FILE",
+                        help="with --reynolds: write C_d(Re) and its GCI as CSV")
     parser.add_argument("--refine", type=int, default=0, metavar="LEVEL",
                         help="mesh level; each level multiplies the cell counts by sqrt(2) per direction")
     parser.add_argument("--gci", action="store_true",
                         help="also solve two coarser meshes and report Roache's GCI")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--vtk", metavar="FILE", help="write the fields as VTK (ParaView)")
-    parser.add_argument("--plot", metavar="FILE", help="write a PNG of pressure and speed")
+    parser.add_argument("--plot", metavar="FILE",
+                        help="write a PNG of pressure and speed (with --reynolds: of C_d(Re) "
+                             "against the Lichtarowicz-Duggins-Markland correlation)")

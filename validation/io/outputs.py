@@ -59,6 +59,7 @@ def check_output_folder(target: str | Path, inputs=()) -> Path:
 
 FIELD_SUFFIXES = (".vtu", ".vtk")
 FIGURE_SUFFIXES = (".png", ".pdf", ".svg")
+TABLE_SUFFIXES = (".csv",)
 SURFACE_SUFFIXES = (".stl", ".glb", ".gltf", ".ply", ".obj", ".off")
 
 
@@ -196,3 +197,19 @@ def to_jsonable(value):
 
 def dumps(value) -> str:
     return json.dumps(to_jsonable(value), indent=2)
+
+
+@contextmanager
+def atomic_file(path: str | Path):
+    """A temporary path beside ``path`` to write; on success it replaces ``path`` at once
+    (os.replace), on failure it is removed and an earlier ``path`` stays as it was."""
+    target = Path(path)
+    handle, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix,
+                                   dir=target.resolve().parent)
+    os.close(handle)
+    try:
+        yield Path(tmp)
+        os.replace(tmp, target)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
