@@ -23,9 +23,12 @@ from flow2d.cases.grading import cells_per_radius_at
 from flow2d.cases.orifice import CHAMBER_SIZE_IN_HOLE_RADII, orifice_case
 from flow2d.continuation import sweep_in_flow
 from flow2d.convergence import GCIResult, cell_size_m, grid_convergence_index
-from flow2d.errors import CaseError, require_positive
+from flow2d.errors import CaseError, SolverError, require_positive
 from flow2d.solver import SolverSettings
 
+# Above this hole Re no steady laminar solve is attempted (pipe flow's laminar limit; the jet of
+# a real orifice is unsteady well below it, which an axisymmetric steady solve cannot show).
+LAMINAR_MAX_REYNOLDS = 2300.0
 # The resistance must change by less than this when the downstream chamber is doubled.
 DOWNSTREAM_LENGTH_TOLERANCE = 2e-3
 # The longest downstream chamber tried, in hole radii.
@@ -50,18 +53,21 @@ class OrificeGeometry:
         return reynolds * math.pi * self.radius_m * self.viscosity_Pa_s / (2.0 * self.density_kg_m3)
 
     def case(self, reynolds: float, cells_per_radius: int, downstream_length_m: float | None):
-        """The orifice case at ``reynolds`` on ``cells_per_radius`` cells per hole radius."""
+        """The orifice case at ``reynolds`` on ``cells_per_radius`` cells per hole radius, with
+        the chambers' axial cells graded for a jet (``orifice_case(..., jet_grading=True)``)."""
         return orifice_case(self.radius_m, self.length_m, self.flow_rate_m3_s(reynolds),
                             viscosity_Pa_s=self.viscosity_Pa_s, density_kg_m3=self.density_kg_m3,
                             chamber_radius_m=self.chamber_radius_m,
                             chamber_length_m=self.chamber_length_m,
                             cells_per_radius=cells_per_radius,
-                            downstream_length_m=downstream_length_m)
+                            downstream_length_m=downstream_length_m, jet_grading=True)
 
 
 @dataclass(frozen=True)
 class SweepResult:
-    """One mesh's C_d(Re): per point Re, C_d, R (Pa s/m^3), dP (Pa), Newton work and wall time."""
+    """One mesh's C_d(Re): per converged point Re, C_d, R (Pa s/m^3), dP (Pa), Newton work and
+    wall time; ``failure`` is the message of the first point that did not converge (None when
+    all did: the points after it are missing)."""
 
     cells_per_radius: int
     cells: int
@@ -72,6 +78,7 @@ class SweepResult:
     dp_Pa: tuple
     newton_iterations: tuple
     wall_s: tuple
+    failure: str | None = None
 
 
 def discharge_coefficient_of(flow_rate_m3_s: float, dp_Pa: float, radius_m: float,
@@ -86,6 +93,9 @@ def _checked_reynolds(reynolds) -> tuple[float, ...]:
     values = tuple(float(re) for re in reynolds)
     if not values or any(not (math.isfinite(re) and re > 0.0) for re in values):
         raise CaseError(f"reynolds must be positive finite numbers, got {reynolds!r}")
+    if values[-1] > LAMINAR_MAX_REYNOLDS:
+        raise CaseError(f"reynolds {values[-1]:.3g} lies above the steady laminar range "
+                        f"(hole Re up to {LAMINAR_MAX_REYNOLDS:g})")
     if any(b <= a for a, b in zip(values, values[1:])):
         raise CaseError(f"reynolds must be increasing, got {reynolds!r}")
     return values
@@ -94,31 +104,32 @@ def _checked_reynolds(reynolds) -> tuple[float, ...]:
 def orifice_sweep(geometry: OrificeGeometry, reynolds, cells_per_radius: int,
                   downstream_length_m: float | None = None,
                   settings: SolverSettings = SolverSettings()) -> SweepResult:
-    """C_d at each of the increasing ``reynolds`` on one mesh, by continuation in the flow.
-
-    Raises
-    ------
-    SolverError
-        A point that does not converge (``flow2d.continuation.sweep_in_flow``).
-    """
+    """C_d at each of the increasing ``reynolds`` on one mesh, by continuation in the flow
+    (``flow2d.continuation.sweep_in_flow``); a point that does not converge ends the sweep and
+    is named in ``failure`` (never a number)."""
     values = _checked_reynolds(reynolds)
     case = geometry.case(values[0], cells_per_radius, downstream_length_m)
     per_flow = values[0] / geometry.flow_rate_m3_s(values[0])
-    points = sweep_in_flow(case.problem, [geometry.flow_rate_m3_s(re) for re in values],
-                           per_flow, settings)
+    failure = None
+    try:
+        points = sweep_in_flow(case.problem, [geometry.flow_rate_m3_s(re) for re in values],
+                               per_flow, settings)
+    except SolverError as error:
+        points, failure = getattr(error, "points", []), str(error)
     results = [case_resistance(case, p.solution) for p in points]
     return SweepResult(
         case.parameters["cells_per_radius"], case.problem.mesh.cell_count,
-        case.parameters["downstream_length_m"], values,
+        case.parameters["downstream_length_m"], values[:len(points)],
         tuple(discharge_coefficient_of(r.flow_rate_m3_s, r.dp_Pa, geometry.radius_m,
                                        geometry.density_kg_m3) for r in results),
         tuple(r.resistance_Pa_s_per_m3 for r in results), tuple(r.dp_Pa for r in results),
-        tuple(p.newton_iterations for p in points), tuple(p.wall_s for p in points))
+        tuple(p.newton_iterations for p in points), tuple(p.wall_s for p in points), failure)
 
 
 def _largest_change(a: SweepResult, b: SweepResult) -> float:
-    return max(abs(rb / ra - 1.0) for ra, rb in zip(a.resistance_Pa_s_per_m3,
-                                                    b.resistance_Pa_s_per_m3))
+    """Largest relative change of R over the points both sweeps reached (inf if none)."""
+    pairs = list(zip(a.resistance_Pa_s_per_m3, b.resistance_Pa_s_per_m3))
+    return max((abs(rb / ra - 1.0) for ra, rb in pairs), default=math.inf)
 
 
 @dataclass(frozen=True)
@@ -203,11 +214,14 @@ def discharge_curve(geometry: OrificeGeometry, reynolds, refine: int = 0,
 
 
 def _gci_per_point(sweeps) -> list[GCIResult | None]:
-    """GCI of C_d at each Re from three sweeps (fine first); None where the three C_d do not
-    differ (no order can be estimated)."""
+    """GCI of C_d at each Re the finest sweep reached, from three sweeps (fine first); None
+    where a coarser sweep did not reach it or the three C_d do not differ."""
     h = [cell_size_m(1.0, s.cells) for s in sweeps]
     out = []
     for k in range(len(sweeps[0].reynolds)):
+        if any(len(s.reynolds) <= k for s in sweeps):
+            out.append(None)
+            continue
         try:
             out.append(grid_convergence_index(h, [s.discharge_coefficient[k] for s in sweeps]))
         except CaseError:

@@ -15,6 +15,13 @@ from flow2d.solver import Problem
 
 # Chambers of the orifice case, in hole radii, when not given.
 CHAMBER_SIZE_IN_HOLE_RADII = 10.0
+# Axial growth of the chambers' cells away from the hole: 1 + AXIAL_GROWTH_PER_CELL / n (n cells
+# per hole radius), and the gentler growth a jet needs (``jet_grading``): at hole Re ~ 900 the
+# default growth (1.125 at n = 16) stalls Newton on the axis two radii upstream of the hole,
+# where central differences see the accelerating flow on coarse cells; 1.04 at n = 16 reaches
+# Re = 2000 in 7-11 Newton steps per continuation step.
+AXIAL_GROWTH_PER_CELL = 2.0
+JET_AXIAL_GROWTH_PER_CELL = 0.64
 # Largest axial cell of the downstream chamber, in cells across the hole radius: its cells grow
 # geometrically from the hole's exit up to this size (a/n each) and stay uniform beyond, so a
 # jet keeps a resolution that scales with the mesh (never reached within ten hole radii, the
@@ -27,7 +34,7 @@ def orifice_case(radius_m: float, length_m: float, flow_rate_m3_s: float, *,
                  chamber_radius_m: float | None = None, chamber_length_m: float | None = None,
                  refine: int = 0, cells_per_radius: int | None = None,
                  inlet_profile: InletProfile = InletProfile.DEVELOPED,
-                 downstream_length_m: float | None = None) -> Case:
+                 downstream_length_m: float | None = None, jet_grading: bool = False) -> Case:
     """Chamber - hole - chamber: a round hole of radius a and length L between two chambers.
 
     The upstream chamber spans z in [-Lc, 0], the hole [0, L], the downstream chamber
@@ -57,6 +64,9 @@ def orifice_case(radius_m: float, length_m: float, flow_rate_m3_s: float, *,
         tens of hole radii (``flow2d.continuation.solve_with_downstream_length`` finds it).
         Its axial cells grow from the hole's exit up to DOWNSTREAM_MAX_CELL_IN_HOLE_CELLS
         hole cells and stay uniform beyond.
+    jet_grading : bool
+        Axial cells in the chambers grow by 1 + JET_AXIAL_GROWTH_PER_CELL / n instead of
+        1 + AXIAL_GROWTH_PER_CELL / n: the mesh of hole Re ~ 1e2 to 2e3 (more cells).
     """
     a = require_positive("radius_m", radius_m)
     length = require_positive("length_m", length_m)
@@ -71,7 +81,8 @@ def orifice_case(radius_m: float, length_m: float, flow_rate_m3_s: float, *,
         raise CaseError(f"chamber_radius_m={rc} must exceed the hole radius radius_m={a}")
     fluid = checked_fluid(viscosity_Pa_s, density_kg_m3)
     n = cells_per_radius_at(refine, cells_per_radius)
-    z_iv, r_iv, breaks = orifice_intervals(a, length, rc, lc, n, ld, with_breaks=True)
+    z_iv, r_iv, breaks = orifice_intervals(a, length, rc, lc, n, ld, with_breaks=True,
+                                           jet_grading=jet_grading)
     end = length + ld
     profile = Profile(
         blocks=(Block(-lc, 0.0, 0.0, rc), Block(0.0, length, 0.0, a), Block(length, end, 0.0, rc)),
@@ -86,25 +97,27 @@ def orifice_case(radius_m: float, length_m: float, flow_rate_m3_s: float, *,
     params = dict(radius_m=a, length_m=length, flow_rate_m3_s=q, chamber_radius_m=rc,
                   chamber_length_m=lc, viscosity_Pa_s=fluid.viscosity_Pa_s,
                   density_kg_m3=fluid.density_kg_m3, cells_per_radius=n,
-                  downstream_length_m=ld)
+                  downstream_length_m=ld, jet_grading=bool(jet_grading))
     return Case("orifice", Problem(mesh, conditions, fluid), MappingProxyType(planes), "hole_mid",
                 MappingProxyType(params), profile)
 
 
 def orifice_intervals(a: float, length: float, rc: float, lc: float, n: int,
-                      ld: float | None = None, with_breaks: bool = False):
+                      ld: float | None = None, with_breaks: bool = False,
+                      jet_grading: bool = False):
     """(z intervals, r intervals) of the orifice mesh of hole radius ``a``, length ``length``,
     chambers ``rc`` x ``lc`` (m), a downstream chamber ``ld`` long (m, default ``lc``) and ``n``
     cells across the hole radius: near-uniform cells in the hole, geometric growth away (in
     the downstream chamber up to DOWNSTREAM_MAX_CELL_IN_HOLE_CELLS a / n, uniform beyond: the
-    extra z line between the two parts is returned third with ``with_breaks``).
+    extra z line between the two parts is returned third with ``with_breaks``); with
+    ``jet_grading`` the chambers' axial cells grow by 1 + JET_AXIAL_GROWTH_PER_CELL / n.
 
     The re-entrant corners make the resistance converge at first order whatever the grading
     (Stokes corner flow u ~ rho^0.54, Moffatt 1964), so cells are spent evenly over the hole,
     where the dissipation is, and the chambers grow from the hole's cell size. The hole's own
     n_len x n cells are checked against MAX_MESH_CELLS (MeshSizeError) before any array exists.
     """
-    growth = 1.0 + 2.0 / n
+    growth = 1.0 + AXIAL_GROWTH_PER_CELL / n
     r_hole = Interval(n)
     n_len = max(4, math.ceil(0.6 * n * length / a))
     check_mesh_size(n_len, n, "the hole alone", f" ({n:,} cells across its radius)")
@@ -113,9 +126,10 @@ def orifice_intervals(a: float, length: float, rc: float, lc: float, n: int,
     z_hole = Interval(n_len, Cluster.BOTH, 1.0) if n_len >= 8 else Interval(n_len)
     pts = graded_points(0.0, length, z_hole)
     h_end = min(pts[1] - pts[0], h_wall)
-    n_up = geometric_cells(lc, h_end, growth)
+    axial = 1.0 + (JET_AXIAL_GROWTH_PER_CELL if jet_grading else AXIAL_GROWTH_PER_CELL) / n
+    n_up = geometric_cells(lc, h_end, axial)
     n_out = geometric_cells(rc - a, h_wall, growth)
-    down, breaks = _downstream_intervals(lc if ld is None else ld, h_end, growth,
+    down, breaks = _downstream_intervals(lc if ld is None else ld, h_end, axial,
                                          DOWNSTREAM_MAX_CELL_IN_HOLE_CELLS * a / n)
     z_iv = [Interval(n_up, last_size_m=h_end), z_hole, *down]
     r_iv = [r_hole, Interval(n_out, first_size_m=h_wall)]

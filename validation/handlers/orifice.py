@@ -9,8 +9,8 @@ from flow2d.cases import case_resistance, orifice_case, run as run_case
 from flow2d.cases.grading import cells_per_radius_at
 from flow2d.continuation import sweep_in_flow
 from flow2d.convergence import cell_size_m, grid_convergence_index
-from flow2d.discharge import (DOWNSTREAM_LENGTH_TOLERANCE, OrificeGeometry, discharge_curve,
-                              downstream_length_study)
+from flow2d.discharge import (DOWNSTREAM_LENGTH_TOLERANCE, LAMINAR_MAX_REYNOLDS,
+                              OrificeGeometry, discharge_curve, downstream_length_study)
 from flow2d.errors import CaseError, MeshSizeError, SolverError
 from flow2d.output import plot_fields, write_vtk
 from lumped.passages import hagen_poiseuille_resistance, hole_reynolds
@@ -25,8 +25,10 @@ from validation.references.formulas import sampson_poiseuille_resistance
 # Coarser meshes of a GCI study: cells per hole radius divided by sqrt(2) and by 2.
 GCI_COARSENING = (1.0, math.sqrt(2.0), 2.0)
 # Up to this hole Re a single solve keeps the downstream chamber as given (default: the
-# upstream chamber's length): the flow is creeping, and doubling the chamber adds only its own
-# Poiseuille loss (0.03 % of R at L/a = 2), far below DOWNSTREAM_LENGTH_TOLERANCE.
+# upstream chamber's length) and the default mesh: the flow is creeping, and doubling the
+# chamber adds only its own Poiseuille loss (0.03 % of R at L/a = 2), far below
+# DOWNSTREAM_LENGTH_TOLERANCE; above it the length is doubled until R settles, on the mesh
+# graded for a jet (``orifice_case(..., jet_grading=True)``).
 FIXED_LENGTH_MAX_REYNOLDS = 10.0
 
 
@@ -64,12 +66,13 @@ def _geometry(args) -> OrificeGeometry:
                            args.chamber_radius, args.chamber_length)
 
 
-def _case(args, cells_per_radius=None, downstream_length_m=None):
+def _case(args, cells_per_radius=None, downstream_length_m=None, jet_grading=False):
     ld = args.downstream_length if downstream_length_m is None else downstream_length_m
     return orifice_case(args.radius, args.length, args.flow_rate, viscosity_Pa_s=args.viscosity,
                         density_kg_m3=args.density, chamber_radius_m=args.chamber_radius,
                         chamber_length_m=args.chamber_length, refine=args.refine,
-                        cells_per_radius=cells_per_radius, downstream_length_m=ld)
+                        cells_per_radius=cells_per_radius, downstream_length_m=ld,
+                        jet_grading=jet_grading)
 
 
 def _solve(case, reynolds: float):
@@ -89,9 +92,11 @@ def _gci(args, fine_case, fine_result, reynolds) -> dict:
 
     n_fine = fine_case.parameters["cells_per_radius"]
     ld = fine_case.parameters["downstream_length_m"]
+    jet = fine_case.parameters["jet_grading"]
     results = [fine_result]
     for factor in GCI_COARSENING[1:]:
-        results.append(_solve(_case(args, max(2, round(n_fine / factor)), ld), reynolds)[1])
+        results.append(_solve(_case(args, max(2, round(n_fine / factor)), ld, jet),
+                              reynolds)[1])
     area = 1.0  # h ratios only need a common area
     h = [cell_size_m(area, r.cells) for r in results]
     phi = [r.resistance_Pa_s_per_m3 for r in results]
@@ -136,12 +141,17 @@ def run(args: argparse.Namespace) -> int:
         return _run_sweep(args)
     start = time.perf_counter()
     reynolds = hole_reynolds(args.flow_rate, 2.0 * args.radius, args.density, args.viscosity, 1)
+    if reynolds > LAMINAR_MAX_REYNOLDS:
+        raise SolverError(f"the hole runs at Re = rho V 2a / mu = {reynolds:.3g}, above the "
+                          f"steady laminar range (Re up to {LAMINAR_MAX_REYNOLDS:g}); a lower "
+                          "--flow-rate or a more viscous oil")
     try:
         _case(args)
     except MeshSizeError as error:  # counted from --refine before any array exists
         raise too_fine("--refine", args.refine, error) from None
     downstream, length_info = _downstream_length(args, reynolds)
-    case = _case(args, downstream_length_m=downstream)
+    case = _case(args, downstream_length_m=downstream,
+                 jet_grading=reynolds > FIXED_LENGTH_MAX_REYNOLDS)
     try:
         solution, result = _solve(case, reynolds)
     except SolverError as error:
@@ -191,8 +201,13 @@ def _run_sweep(args) -> int:
                        "resistance_Pa_s_per_m3": fine.resistance_Pa_s_per_m3[k],
                        "dp_Pa": fine.dp_Pa[k],
                        "discharge_coefficients_fine_middle_coarse":
-                           [s.discharge_coefficient[k] for s in curve.sweeps],
+                           [s.discharge_coefficient[k] if k < len(s.reynolds) else None
+                            for s in curve.sweeps],
                        "newton_iterations": fine.newton_iterations[k]})
+    for re in reynolds[len(fine.reynolds):]:
+        points.append({"reynolds": re, "discharge_coefficient": None, "gci_fine": None,
+                       "extrapolated_discharge_coefficient": None, "order": None,
+                       "resistance_Pa_s_per_m3": None, "dp_Pa": None, "error": fine.failure})
     out = {"radius_m": args.radius, "length_m": args.length,
            "length_over_diameter": args.length / (2.0 * args.radius),
            "downstream_length_m": fine.downstream_length_m,
@@ -203,6 +218,10 @@ def _run_sweep(args) -> int:
     if args.csv:
         write_discharge_csv(args.csv, points)
     if args.plot:
-        plot_discharge_curve(args.plot, points, args.length / (2.0 * args.radius))
+        plot_discharge_curve(args.plot, [p for p in points if p["discharge_coefficient"]],
+                             args.length / (2.0 * args.radius))
     print_result(out, args.json)
+    if fine.failure is not None:
+        raise SolverError(f"C_d(Re) stops at Re = {reynolds[len(fine.reynolds)]:g}: "
+                          f"{fine.failure}")
     return 0
