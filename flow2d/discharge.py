@@ -20,9 +20,9 @@ from dataclasses import dataclass
 
 from flow2d.cases.base import case_resistance
 from flow2d.cases.grading import cells_per_radius_at
-from flow2d.cases.orifice import CHAMBER_SIZE_IN_HOLE_RADII, orifice_case
+from flow2d.cases.orifice import CHAMBER_SIZE_IN_HOLE_RADII, JET_AXIAL_GROWTH_PER_CELL, orifice_case
 from flow2d.continuation import sweep_in_flow
-from flow2d.convergence import GCIResult, cell_size_m, grid_convergence_index
+from flow2d.convergence import GCIResult, grid_convergence_index
 from flow2d.errors import CaseError, SolverError, require_positive
 from flow2d.solver import SolverSettings
 
@@ -52,15 +52,18 @@ class OrificeGeometry:
         """Q (m^3/s) at the hole Reynolds number rho (Q / pi a^2) 2a / mu."""
         return reynolds * math.pi * self.radius_m * self.viscosity_Pa_s / (2.0 * self.density_kg_m3)
 
-    def case(self, reynolds: float, cells_per_radius: int, downstream_length_m: float | None):
+    def case(self, reynolds: float, cells_per_radius: int, downstream_length_m: float | None,
+             axial_growth: float | None = None):
         """The orifice case at ``reynolds`` on ``cells_per_radius`` cells per hole radius, with
-        the chambers' axial cells graded for a jet (``orifice_case(..., jet_grading=True)``)."""
+        the chambers' axial cells graded for a jet (``orifice_case(..., jet_grading=True)``) or
+        growing by ``axial_growth``."""
         return orifice_case(self.radius_m, self.length_m, self.flow_rate_m3_s(reynolds),
                             viscosity_Pa_s=self.viscosity_Pa_s, density_kg_m3=self.density_kg_m3,
                             chamber_radius_m=self.chamber_radius_m,
                             chamber_length_m=self.chamber_length_m,
                             cells_per_radius=cells_per_radius,
-                            downstream_length_m=downstream_length_m, jet_grading=True)
+                            downstream_length_m=downstream_length_m, jet_grading=True,
+                            axial_growth=axial_growth)
 
 
 @dataclass(frozen=True)
@@ -103,12 +106,13 @@ def _checked_reynolds(reynolds) -> tuple[float, ...]:
 
 def orifice_sweep(geometry: OrificeGeometry, reynolds, cells_per_radius: int,
                   downstream_length_m: float | None = None,
-                  settings: SolverSettings = SolverSettings()) -> SweepResult:
+                  settings: SolverSettings = SolverSettings(),
+                  axial_growth: float | None = None) -> SweepResult:
     """C_d at each of the increasing ``reynolds`` on one mesh, by continuation in the flow
     (``flow2d.continuation.sweep_in_flow``); a point that does not converge ends the sweep and
     is named in ``failure`` (never a number)."""
     values = _checked_reynolds(reynolds)
-    case = geometry.case(values[0], cells_per_radius, downstream_length_m)
+    case = geometry.case(values[0], cells_per_radius, downstream_length_m, axial_growth)
     per_flow = values[0] / geometry.flow_rate_m3_s(values[0])
     failure = None
     try:
@@ -193,7 +197,9 @@ def discharge_curve(geometry: OrificeGeometry, reynolds, refine: int = 0,
                     downstream_length_m: float | None = None,
                     settings: SolverSettings = SolverSettings(), gci: bool = True) -> DischargeCurve:
     """C_d at each of ``reynolds`` on the mesh of ``refine`` (or ``cells_per_radius``) and, with
-    ``gci``, on two coarser ones (n / sqrt 2, n / 2) with the GCI of C_d per point. The
+    ``gci``, on two coarser ones (n / sqrt 2, n / 2) with the GCI of C_d per point (their
+    chambers' axial cells grow by the finest mesh's ratio: with their own, 1 + 0.64 / n, the
+    sweep on n = 8 stalls at Re ~ 900, with 1.04 at Re 1271, n = 11 at 1897). The
     downstream chamber is ``downstream_length_m`` (m) if given, else found on the finest mesh
     by :func:`downstream_length_study`."""
     n = cells_per_radius_at(refine, cells_per_radius)
@@ -207,16 +213,19 @@ def discharge_curve(geometry: OrificeGeometry, reynolds, refine: int = 0,
                              settings)
     sweeps = [fine]
     if gci:
+        growth = 1.0 + JET_AXIAL_GROWTH_PER_CELL / n
         for factor in GCI_COARSENING[1:]:
             sweeps.append(orifice_sweep(geometry, reynolds, max(2, round(n / factor)),
-                                        fine.downstream_length_m, settings))
+                                        fine.downstream_length_m, settings, growth))
     return DischargeCurve(tuple(sweeps), tuple(_gci_per_point(sweeps)) if gci else (), study)
 
 
 def _gci_per_point(sweeps) -> list[GCIResult | None]:
     """GCI of C_d at each Re the finest sweep reached, from three sweeps (fine first); None
-    where a coarser sweep did not reach it or the three C_d do not differ."""
-    h = [cell_size_m(1.0, s.cells) for s in sweeps]
+    where a coarser sweep did not reach it or the three C_d do not differ. The cell size h is
+    the hole's, a / n (the chambers of the three meshes share one axial growth, so their cell
+    counts do not scale like the refinement: (A / N)^(1/2) would understate the ratios)."""
+    h = [1.0 / s.cells_per_radius for s in sweeps]
     out = []
     for k in range(len(sweeps[0].reynolds)):
         if any(len(s.reynolds) <= k for s in sweeps):

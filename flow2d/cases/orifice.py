@@ -34,7 +34,8 @@ def orifice_case(radius_m: float, length_m: float, flow_rate_m3_s: float, *,
                  chamber_radius_m: float | None = None, chamber_length_m: float | None = None,
                  refine: int = 0, cells_per_radius: int | None = None,
                  inlet_profile: InletProfile = InletProfile.DEVELOPED,
-                 downstream_length_m: float | None = None, jet_grading: bool = False) -> Case:
+                 downstream_length_m: float | None = None, jet_grading: bool = False,
+                 axial_growth: float | None = None) -> Case:
     """Chamber - hole - chamber: a round hole of radius a and length L between two chambers.
 
     The upstream chamber spans z in [-Lc, 0], the hole [0, L], the downstream chamber
@@ -67,6 +68,9 @@ def orifice_case(radius_m: float, length_m: float, flow_rate_m3_s: float, *,
     jet_grading : bool
         Axial cells in the chambers grow by 1 + JET_AXIAL_GROWTH_PER_CELL / n instead of
         1 + AXIAL_GROWTH_PER_CELL / n: the mesh of hole Re ~ 1e2 to 2e3 (more cells).
+    axial_growth : float, optional
+        The chambers' axial growth ratio itself (> 1), overriding both: the coarser meshes of a
+        GCI study at high Re keep the finest mesh's (``flow2d.discharge``).
     """
     a = require_positive("radius_m", radius_m)
     length = require_positive("length_m", length_m)
@@ -81,8 +85,10 @@ def orifice_case(radius_m: float, length_m: float, flow_rate_m3_s: float, *,
         raise CaseError(f"chamber_radius_m={rc} must exceed the hole radius radius_m={a}")
     fluid = checked_fluid(viscosity_Pa_s, density_kg_m3)
     n = cells_per_radius_at(refine, cells_per_radius)
+    if axial_growth is not None and not (math.isfinite(axial_growth) and axial_growth > 1.0):
+        raise CaseError(f"axial_growth must be a number above 1, got {axial_growth!r}")
     z_iv, r_iv, breaks = orifice_intervals(a, length, rc, lc, n, ld, with_breaks=True,
-                                           jet_grading=jet_grading)
+                                           jet_grading=jet_grading, axial_growth=axial_growth)
     end = length + ld
     profile = Profile(
         blocks=(Block(-lc, 0.0, 0.0, rc), Block(0.0, length, 0.0, a), Block(length, end, 0.0, rc)),
@@ -97,20 +103,22 @@ def orifice_case(radius_m: float, length_m: float, flow_rate_m3_s: float, *,
     params = dict(radius_m=a, length_m=length, flow_rate_m3_s=q, chamber_radius_m=rc,
                   chamber_length_m=lc, viscosity_Pa_s=fluid.viscosity_Pa_s,
                   density_kg_m3=fluid.density_kg_m3, cells_per_radius=n,
-                  downstream_length_m=ld, jet_grading=bool(jet_grading))
+                  downstream_length_m=ld, jet_grading=bool(jet_grading),
+                  axial_growth=axial_growth)
     return Case("orifice", Problem(mesh, conditions, fluid), MappingProxyType(planes), "hole_mid",
                 MappingProxyType(params), profile)
 
 
 def orifice_intervals(a: float, length: float, rc: float, lc: float, n: int,
                       ld: float | None = None, with_breaks: bool = False,
-                      jet_grading: bool = False):
+                      jet_grading: bool = False, axial_growth: float | None = None):
     """(z intervals, r intervals) of the orifice mesh of hole radius ``a``, length ``length``,
     chambers ``rc`` x ``lc`` (m), a downstream chamber ``ld`` long (m, default ``lc``) and ``n``
     cells across the hole radius: near-uniform cells in the hole, geometric growth away (in
     the downstream chamber up to DOWNSTREAM_MAX_CELL_IN_HOLE_CELLS a / n, uniform beyond: the
     extra z line between the two parts is returned third with ``with_breaks``); with
-    ``jet_grading`` the chambers' axial cells grow by 1 + JET_AXIAL_GROWTH_PER_CELL / n.
+    ``jet_grading`` the chambers' axial cells grow by 1 + JET_AXIAL_GROWTH_PER_CELL / n, with
+    ``axial_growth`` by that ratio.
 
     The re-entrant corners make the resistance converge at first order whatever the grading
     (Stokes corner flow u ~ rho^0.54, Moffatt 1964), so cells are spent evenly over the hole,
@@ -127,6 +135,8 @@ def orifice_intervals(a: float, length: float, rc: float, lc: float, n: int,
     pts = graded_points(0.0, length, z_hole)
     h_end = min(pts[1] - pts[0], h_wall)
     axial = 1.0 + (JET_AXIAL_GROWTH_PER_CELL if jet_grading else AXIAL_GROWTH_PER_CELL) / n
+    if axial_growth is not None:
+        axial = float(axial_growth)
     n_up = geometric_cells(lc, h_end, axial)
     n_out = geometric_cells(rc - a, h_wall, growth)
     down, breaks = _downstream_intervals(lc if ld is None else ld, h_end, axial,

@@ -3,10 +3,11 @@ quasi-definite LU (flow2d.linear.QuasiDefiniteSolver), against independent refer
 
 References: the creeping hole (Sampson's thin orifice 3 mu Q / a^3 plus Poiseuille, Dagan,
 Weinbaum & Pfeffer 1982), the Lichtarowicz, Duggins & Markland (1965) correlation of long
-square-edged holes (lumped.passages.discharge_coefficient; its data scatter about +-4 % around
-the curve for L/d 2-10, docs/references.md), and SuperLU with partial pivoting (an independent
-factorisation of the same matrix).
+square-edged holes (lumped.passages.discharge_coefficient, quoted for L/d 2-10; the band of
+8 % is the issue's, docs/references.md says what is known of the source's scatter), and SuperLU
+with partial pivoting (an independent factorisation of the same matrix).
 """
+import dataclasses
 import json
 import math
 
@@ -14,14 +15,15 @@ import numpy as np
 import pytest
 
 import flow2d.linear as linear
-from flow2d.cases import orifice_case
-from flow2d.continuation import SWEEP_REYNOLDS_STEP, sweep_steps
+from flow2d.cases import annulus_case, case_resistance, orifice_case
+from flow2d.continuation import SWEEP_REYNOLDS_STEP, sweep_in_flow, sweep_steps
 from flow2d.discharge import OrificeGeometry, discharge_coefficient_of, orifice_sweep
 from flow2d.discretisation import assemble
 from flow2d.errors import CaseError
 from flow2d.layout import build_layout
 from flow2d.solver import System
-from lumped.passages import creeping_hole_coefficient, discharge_coefficient
+from lumped.passages import (couette_poiseuille_flow_rate, creeping_hole_coefficient,
+                             discharge_coefficient)
 from validation.cli import main as cli_main
 
 A, MU, RHO = 0.5e-3, 0.031, 890.0
@@ -125,3 +127,48 @@ def test_cli_bad_sweep_input_is_one_error_line(argv, words, capsys, tmp_path, mo
     assert cli_main(["orifice", "--radius", "5e-4", "--length", "1e-3", *argv]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and words in err[0]
+
+
+def _annulus_flow_for(reynolds, ri, ro):
+    """Q (m^3/s) at Re = rho V 2 (r_o - r_i) / mu of the gap."""
+    return reynolds * MU * math.pi * (ro**2 - ri**2) / (RHO * 2.0 * (ro - ri))
+
+
+def test_annulus_gap_at_re_2000_keeps_the_exact_developed_flow():
+    """With the developed inlet profile and the walls at rest, Poiseuille annulus flow is an
+    exact solution of the Navier-Stokes equations at any Re (the convective term vanishes): the
+    continuation to Re = 2000 must reproduce its pressure drop between the developed planes."""
+    ri, ro, length = 2e-3, 2.5e-3, 100e-3
+    case = annulus_case(ri, ro, length, _annulus_flow_for(1.0, ri, ro), **OIL, cells_across=32,
+                        cells_along=200)
+    flows = [_annulus_flow_for(re, ri, ro) for re in (1.0, 2000.0)]
+    points = sweep_in_flow(case.problem, flows, 1.0 / flows[0])
+    errors = []
+    for flow, point in zip(flows, points):
+        res = case_resistance(case, point.solution, "developed_start", "developed_end")
+        dz = res.downstream_z_m - res.upstream_z_m
+        errors.append(couette_poiseuille_flow_rate(ri, ro, dz, MU, res.dp_Pa, 0.0) / flow - 1.0)
+    assert res.reynolds == pytest.approx(2000.0, rel=1e-9)
+    assert abs(errors[1]) < 3e-3                 # the mesh's own error (32 cells across)
+    assert errors[1] == pytest.approx(errors[0], abs=1e-4)   # and no error from inertia
+
+
+@pytest.mark.parametrize("wall_speed_m_s", [2.0, -2.0])
+def test_annulus_gap_with_a_moving_wall_reaches_re_2000_and_develops_couette_poiseuille(
+        wall_speed_m_s):
+    """A sliding inner wall (about a third of the mean speed at Re = 2000): the inlet profile
+    is the wall-at-rest shape, so the flow develops; over the last tenth of a gap 200 widths
+    long it is Couette-Poiseuille flow (Bird, Stewart & Lightfoot), checked through Q(dP)."""
+    ri, ro, length = 2e-3, 2.5e-3, 100e-3
+    case = annulus_case(ri, ro, length, _annulus_flow_for(1.0, ri, ro), wall_speed_m_s, **OIL,
+                        cells_across=32, cells_along=200)
+    flows = [_annulus_flow_for(re, ri, ro) for re in (1.0, 100.0, 2000.0)]
+    points = sweep_in_flow(case.problem, flows, 1.0 / flows[0])
+    solution = points[-1].solution
+    zn = solution.mesh.z_nodes_m
+    planes = dict(case.planes_z_m, tail_start=float(zn[-21]), tail_end=float(zn[-2]))
+    tail = dataclasses.replace(case, planes_z_m=planes)
+    res = case_resistance(tail, solution, "tail_start", "tail_end")
+    dz = res.downstream_z_m - res.upstream_z_m
+    exact_q = couette_poiseuille_flow_rate(ri, ro, dz, MU, res.dp_Pa, wall_speed_m_s)
+    assert exact_q == pytest.approx(flows[-1], rel=3e-3)   # 32 cells across: -1.9e-3 at rest
