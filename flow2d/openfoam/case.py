@@ -130,8 +130,8 @@ def orifice_wedge_case(radius_m: float, length_m: float, flow_rate_m3_s: float, 
                        mesh_family: MeshFamily | str = MeshFamily.FLOW2D,
                        wedge_angle_deg: float = DEFAULT_WEDGE_ANGLE_deg,
                        max_iterations: int = DEFAULT_MAX_ITERATIONS,
-                       resistance_tolerance: float = DEFAULT_RESISTANCE_TOLERANCE
-                       ) -> OrificeWedgeCase:
+                       resistance_tolerance: float = DEFAULT_RESISTANCE_TOLERANCE,
+                       jet_grading: bool = False) -> OrificeWedgeCase:
     """The wedge case of ``flow2d.cases.orifice_case(...)`` with the same arguments.
 
     The geometry, defaults (chambers of 10 hole radii, the paper's oil) and the meridional
@@ -139,13 +139,15 @@ def orifice_wedge_case(radius_m: float, length_m: float, flow_rate_m3_s: float, 
     ``CaseError`` names a bad parameter). Extra: ``turbulence`` (``laminar`` or
     ``kOmegaSST``), ``mesh_family`` (``flow2d``, or ``wall_resolved``: node lines clustered
     onto the walls, level ``refine``), ``wedge_angle_deg`` (0 < angle <= 10),
-    ``max_iterations`` and ``resistance_tolerance`` (see :class:`OrificeWedgeCase`).
+    ``max_iterations`` and ``resistance_tolerance`` (see :class:`OrificeWedgeCase`);
+    ``jet_grading`` takes flow2d's mesh graded for a jet (``orifice_case(..., jet_grading=True)``,
+    the mesh of ``hpbuffer orifice --reynolds``).
     """
     flow2d_case = orifice_case(radius_m, length_m, flow_rate_m3_s,
                                chamber_radius_m=chamber_radius_m,
                                chamber_length_m=chamber_length_m, viscosity_Pa_s=viscosity_Pa_s,
                                density_kg_m3=density_kg_m3, refine=refine,
-                               cells_per_radius=cells_per_radius)
+                               cells_per_radius=cells_per_radius, jet_grading=jet_grading)
     p = flow2d_case.parameters
     a, length, rc, lc = p["radius_m"], p["length_m"], p["chamber_radius_m"], p["chamber_length_m"]
     family = _choice(MeshFamily, "mesh_family", mesh_family)

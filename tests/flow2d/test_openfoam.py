@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 
 from flow2d.cases import orifice_case, run
+from flow2d.discharge import OrificeGeometry, orifice_sweep
 from flow2d.errors import CaseError
 from flow2d.openfoam import (INSTALL_COMMAND, MeshFamily, OpenFOAMError, SolveMethod, Turbulence,
                              find_openfoam,
@@ -316,3 +317,19 @@ def test_command_runs_and_reports_the_resistance_and_its_evidence(openfoam, stud
         foam.resistance_Pa_s_per_m3, rel=2e-4)  # the same case, stopped within the tolerance
     assert json.loads((out / "results.json").read_text())["results"][0]["method"] == "simpleFoam"
     assert (out / "re_50" / "log.simpleFoam").is_file()
+
+
+@pytest.mark.slow   # runs OpenFOAM
+def test_discharge_coefficient_at_re_100_matches_openfoam_on_the_matched_jet_mesh(openfoam,
+                                                                                   tmp_path):
+    """Point 2 of the C_d(Re) product against independent laminar CFD: L/d = 2, Re = 100, the
+    jet-graded mesh of ``hpbuffer orifice --reynolds`` (16 cells per radius) for both; C_d by
+    flow2d's continuation sweep (flow2d.discharge) and by simpleFoam within 1.5 %."""
+    length = 4.0 * RADIUS_m
+    case = orifice_wedge_case(RADIUS_m, length, flow_rate_for(100.0), viscosity_Pa_s=MU_Pa_s,
+                              density_kg_m3=RHO_kg_m3, cells_per_radius=16, jet_grading=True)
+    foam = run_case(write_case(case, tmp_path))
+    sweep = orifice_sweep(OrificeGeometry(RADIUS_m, length, MU_Pa_s, RHO_kg_m3), (1.0, 100.0), 16)
+    assert foam.converged and foam.cells == sweep.cells
+    assert foam.reynolds == pytest.approx(100.0, rel=1e-6)
+    assert foam.discharge_coefficient == pytest.approx(sweep.discharge_coefficient[-1], rel=0.015)
