@@ -8,7 +8,8 @@ The mesh: ``flow2d.discharge.OrificeGeometry.case`` (the jet-graded orifice of
 the creeping solve (Newton from rest at Re = 1e-3) and the sweep Re = 1, 10, 100, 300, 1000, 2000
 (``flow2d.discharge.orifice_sweep``, each point by continuation from the one before, its
 intermediate steps included). Printed: the median wall time of each and each point's median over
-the creeping median. Not a test.
+the creeping median, with C_d against the Lichtarowicz, Duggins & Markland (1965) correlation
+(``lumped.passages.discharge_coefficient``). Not a test.
 """
 from __future__ import annotations
 
@@ -20,6 +21,7 @@ import time
 
 from flow2d.discharge import OrificeGeometry, orifice_sweep
 from flow2d.solver import solve_steady
+from lumped.passages import discharge_coefficient
 
 RADIUS_m, MU_Pa_s, RHO_kg_m3 = 0.5e-3, 0.031, 890.0
 REYNOLDS = (1.0, 10.0, 100.0, 300.0, 1000.0, 2000.0)
@@ -56,6 +58,8 @@ def main(argv=None) -> int:
            "ratio_to_creeping": [t / creeping_s for t in per_point],
            "newton_evaluations": list(sweep.newton_iterations),
            "discharge_coefficient": list(sweep.discharge_coefficient),
+           "lichtarowicz": [discharge_coefficient(re, args.length_over_diameter)
+                            for re in REYNOLDS],
            "load_average_before": load_before, "load_average_after": os.getloadavg()}
     if args.json:
         print(json.dumps(out, indent=1))
@@ -63,10 +67,11 @@ def main(argv=None) -> int:
         print(f"orifice L/d = {args.length_over_diameter:g}, {sweep.cells} cells "
               f"({args.cells_per_radius} per radius), downstream {args.downstream_radii:g} a; "
               f"creeping solve median {creeping_s:.3f} s of {args.repeats}")
-        for re, t, r, n, cd in zip(REYNOLDS, per_point, out["ratio_to_creeping"],
-                                   sweep.newton_iterations, sweep.discharge_coefficient):
+        for re, t, r, n, cd, ldm in zip(REYNOLDS, per_point, out["ratio_to_creeping"],
+                                        sweep.newton_iterations, sweep.discharge_coefficient,
+                                        out["lichtarowicz"]):
             print(f"  Re {re:6g}: {t:.3f} s = {r:.1f} x creeping ({n} Newton residuals), "
-                  f"C_d {cd:.4f}")
+                  f"C_d {cd:.4f}, Lichtarowicz et al. {ldm:.4f} ({cd / ldm - 1:+.1%})")
         print(f"load average before {load_before[0]:.2f}, after {os.getloadavg()[0]:.2f}")
     return 0
 
