@@ -87,10 +87,10 @@ def test_discharge_coefficient_within_8_percent_of_lichtarowicz_re_100_to_2000(
     """flow2d's laminar C_d against the correlation of Lichtarowicz, Duggins & Markland (1965)
     from Re 100 to 2000 on the default mesh (16 cells per radius), downstream chamber 40 a."""
     geometry = OrificeGeometry(A, 2 * length_over_diameter * A, MU, RHO)
-    reynolds = (100.0, 300.0, 1000.0, 2000.0)
+    reynolds = (1.0, 100.0, 300.0, 1000.0, 2000.0)   # continued from Re 1
     sweep = orifice_sweep(geometry, reynolds, 16, 40 * A)
     assert sweep.failure is None and sweep.reynolds == reynolds
-    for re, cd in zip(reynolds, sweep.discharge_coefficient):
+    for re, cd in zip(reynolds[1:], sweep.discharge_coefficient[1:]):
         assert cd == pytest.approx(discharge_coefficient(re, length_over_diameter), rel=0.08)
 
 
