@@ -115,13 +115,10 @@ def _downstream_length(args, reynolds: float) -> tuple[float | None, dict]:
         return args.downstream_length, {"downstream_length_source": "given"}
     if reynolds <= FIXED_LENGTH_MAX_REYNOLDS:
         return None, {"downstream_length_source": "default (creeping flow)"}
-    study = downstream_length_study(_geometry(args), (reynolds,),
-                                    _case_cells_per_radius(args))
+    # continued from Re 1: Newton from rest does not reach Re ~ 1e3
+    study = downstream_length_study(_geometry(args), (1.0, reynolds),
+                                    cells_per_radius_at(args.refine))
     return study.downstream_length_m, _study_json(study)
-
-
-def _case_cells_per_radius(args) -> int:
-    return cells_per_radius_at(args.refine)
 
 
 def _study_json(study) -> dict:
@@ -166,8 +163,9 @@ def run(args: argparse.Namespace) -> int:
                2.0 * p["radius_m"], p["length_m"], p["viscosity_Pa_s"]),
            "sampson_poiseuille_Pa_s_per_m3": sampson_poiseuille_resistance(
                p["radius_m"], p["length_m"], p["viscosity_Pa_s"]),
-           "chambers_hagen_poiseuille_Pa_s_per_m3": 2.0 * hagen_poiseuille_resistance(
-               2.0 * p["chamber_radius_m"], p["chamber_length_m"], p["viscosity_Pa_s"]),
+           "chambers_hagen_poiseuille_Pa_s_per_m3": hagen_poiseuille_resistance(
+               2.0 * p["chamber_radius_m"], p["chamber_length_m"] + p["downstream_length_m"],
+               p["viscosity_Pa_s"]),
            "reynolds": result.reynolds, "cells": result.cells, "wall_s": wall_s,
            "dp_planes_z_m": [result.upstream_z_m, result.downstream_z_m],
            "downstream_length_m": p["downstream_length_m"], **length_info}
