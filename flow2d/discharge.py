@@ -199,7 +199,8 @@ def discharge_curve(geometry: OrificeGeometry, reynolds, refine: int = 0,
     """C_d at each of ``reynolds`` on the mesh of ``refine`` (or ``cells_per_radius``) and, with
     ``gci``, on two coarser ones (n / sqrt 2, n / 2) with the GCI of C_d per point (their
     chambers' axial cells grow by the finest mesh's ratio: with their own, 1 + 0.64 / n, the
-    sweep on n = 8 stalls at Re ~ 900, with 1.04 at Re 1271, n = 11 at 1897). The
+    sweep on n = 8 stopped before Re 1000; with 1.04, at L/d = 2, n = 8 stalls at Re 1271 and
+    n = 11 at 1897). The
     downstream chamber is ``downstream_length_m`` (m) if given, else found on the finest mesh
     by :func:`downstream_length_study`."""
     n = cells_per_radius_at(refine, cells_per_radius)
