@@ -142,13 +142,12 @@ def run(args: argparse.Namespace) -> int:
         raise SolverError(f"the hole runs at Re = rho V 2a / mu = {reynolds:.3g}, above the "
                           f"steady laminar range (Re up to {LAMINAR_MAX_REYNOLDS:g}); a lower "
                           "--flow-rate or a more viscous oil")
-    try:
-        _case(args)
-    except MeshSizeError as error:  # counted from --refine before any array exists
+    try:   # a mesh too fine is counted from --refine before any array exists
+        downstream, length_info = _downstream_length(args, reynolds)
+        case = _case(args, downstream_length_m=downstream,
+                     jet_grading=reynolds > FIXED_LENGTH_MAX_REYNOLDS)
+    except MeshSizeError as error:
         raise too_fine("--refine", args.refine, error) from None
-    downstream, length_info = _downstream_length(args, reynolds)
-    case = _case(args, downstream_length_m=downstream,
-                 jet_grading=reynolds > FIXED_LENGTH_MAX_REYNOLDS)
     try:
         solution, result = _solve(case, reynolds)
     except SolverError as error:
