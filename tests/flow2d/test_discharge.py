@@ -21,6 +21,7 @@ from flow2d.discharge import OrificeGeometry, discharge_coefficient_of, orifice_
 from flow2d.discretisation import assemble
 from flow2d.errors import CaseError
 from flow2d.layout import build_layout
+from flow2d.post import flow_rate_m3_s
 from flow2d.solver import System
 from lumped.passages import (couette_poiseuille_flow_rate, creeping_hole_coefficient,
                              discharge_coefficient)
@@ -172,3 +173,21 @@ def test_annulus_gap_with_a_moving_wall_reaches_re_2000_and_develops_couette_poi
     dz = res.downstream_z_m - res.upstream_z_m
     exact_q = couette_poiseuille_flow_rate(ri, ro, dz, MU, res.dp_Pa, wall_speed_m_s)
     assert exact_q == pytest.approx(flows[-1], rel=3e-3)   # 32 cells across: -1.9e-3 at rest
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("length_over_diameter, cells_per_radius", [(0.5, 16), (2.0, 23)])
+def test_the_sweep_reaches_re_2000_and_conserves_the_flow(length_over_diameter,
+                                                          cells_per_radius):
+    """L/d = 0.5 (outside the correlation's range) on the default mesh and L/d = 2 on refine
+    level 1: the continuation reaches Re = 2000 to the residual target, and the converged field
+    carries the inlet's Q through the hole and the outlet (continuity, to round-off)."""
+    geometry = OrificeGeometry(A, 2 * length_over_diameter * A, MU, RHO)
+    case = geometry.case(1.0, cells_per_radius, 40 * A)
+    flows = [geometry.flow_rate_m3_s(re) for re in (1.0, 2000.0)]
+    points = sweep_in_flow(case.problem, flows, 1.0 / flows[0])
+    solution = points[-1].solution
+    assert solution.residual_history[-1] <= 1e-10
+    for plane in ("hole_mid", "outlet_plane"):
+        assert flow_rate_m3_s(solution, case.planes_z_m[plane]) == pytest.approx(flows[-1],
+                                                                                 rel=1e-9)
