@@ -1,0 +1,870 @@
+"""Many landings of the paper model integrated by one compiled loop (numba): the batched engine
+behind :func:`lumped.batch.simulate_many`.
+
+Each landing is integrated as :func:`lumped.integration.simulate` does it, segment by segment
+in the spool's contact modes, with the same events (the maximum stroke and the one-way valve's
+opening recorded, the end of stroke terminal, the spool's lift-off and its landing on a stop
+ending a segment with the same inelastic impact), but by an explicit Dormand-Prince 5(4) pair
+with scipy's step control (the tableau and dense output of :class:`scipy.integrate.RK45`),
+events located on its dense output, and the history's maxima kept as running maxima over the
+samples (every step's end, the events, both sides of every contact change) instead of a
+history table. The paper model is not stiff: RK45 and LSODA take about the same steps.
+
+One copy of each formula: the passages' kernels (:mod:`lumped.passages`) and the gas law
+(:mod:`lumped.gas`) are compiled from their own code (:func:`compiled`); the network, the
+bodies' equations and the impact, which the scalar code writes over a
+:class:`lumped.plant.Plant`, are re-expressed here over a parameter vector
+(:data:`PARAMETER_FIELDS`) and tested against the originals
+(tests/lumped/test_batch_engine.py).
+
+numba is imported with this module, which :mod:`lumped.batch` loads only when the compiled
+engine runs (``import lumped`` and ``hpbuffer --help`` stay cheap); the compiled code is cached
+on disk (numba's cache) so that only the first run on a machine compiles (20-25 s on a loaded
+2-core machine; loading the cache about 1 s). numba keys its cache on this file alone, while
+the compiled code holds the kernels of lumped.passages and lumped.gas too: the cache folder is
+therefore named by a digest of all three sources (:func:`cache_folder`), so that a change to
+any of them compiles afresh instead of loading stale code.
+"""
+from __future__ import annotations
+
+import hashlib
+import math
+import os
+import types
+from pathlib import Path
+
+import numba
+import numpy as np
+from scipy.integrate import RK45
+
+from lumped import gas, passages
+from lumped.plant import Plant
+
+PARAMETER_FIELDS = (
+    "mass_body_kg", "mass_spool_kg", "gravity_m_s2", "area_m2", "p0_Pa", "polytropic_index",
+    "column_m", "g_inner_m3_s_Pa", "g_damping_holes_m3_s_Pa", "r2_inner_Pa_s2_m6",
+    "g_spool_m3_s_Pa", "g_valve_m3_s_Pa", "annulus_factor", "spool_area_m2", "guide_radius_m",
+    "bore_large_m", "bore_small_m", "taper_m", "annulus_l0_m", "spring_N_m", "preload_m",
+    "spool_travel_m", "viscosity_Pa_s", "density_kg_m3", "stroke_end_m",
+    "damping_hole_diameter_m", "damping_hole_count", "flow_hole_diameter_m", "flow_hole_count",
+    "spool_hole_diameter_m", "spool_hole_count", "valve_hole_diameter_m", "valve_hole_count")
+"""The Plant fields of the parameter vector, in its order (SI); after them the orifice law's
+entries (ORIFICE ...: a flag and the holes' lengths, from Plant.orifice) and the per-landing
+slots of the splits' warm start (lumped.split.SplitMemory) and of a failed split."""
+(MASS_BODY, MASS_SPOOL, GRAVITY, AREA, P0, POLY_N, COLUMN, G_INNER, G_DAMPING, R2_INNER,
+ G_SPOOL, G_VALVE, ANNULUS_FACTOR, SPOOL_AREA, GUIDE_RADIUS, BORE_LARGE, BORE_SMALL, TAPER,
+ ANNULUS_L0, SPRING, PRELOAD, TRAVEL, VISCOSITY, DENSITY, STROKE_END, D_DAMPING, N_DAMPING,
+ D_FLOW, N_FLOW, D_SPOOL, N_SPOOL, D_VALVE, N_VALVE, ORIFICE, L_DAMPING, L_FLOW, L_SPOOL,
+ L_VALVE, MEMORY_FLOW, MEMORY_DROP, MEMORY_EXPONENT, MEMORY_SHARE, SPLIT_FAILED
+ ) = range(len(PARAMETER_FIELDS) + 10)
+PARAMETER_SIZE = SPLIT_FAILED + 1
+
+# Spool contact modes (lumped.dynamics.SpoolMode) as codes.
+SEATED, FREE, AT_TOP = 0, 1, 2
+MODE_NAMES = ("seated", "free", "at_top")
+
+# What one evaluation gives (:func:`evaluate`), by index.
+(ACC, SPOOL_ACC, DISSIPATION, P_LOWER, P_INNER, P_UPPER, Q_IN, Q_SPOOL, Q_ANNULUS, Q_VALVE,
+ Q_DAMPING, BORE, DRIVING, REACTION, WALL) = range(15)
+NET_SIZE = 15
+
+# What a landing's run gives (:func:`integrate_many`), by index: status, the last instant and
+# state, the first maximum stroke, the running maxima and quadratures of the samples.
+(STATUS, T_LAST, X_LAST, V_LAST, XH_LAST, VH_LAST, E_LAST, MODE_LAST, MS_FOUND, MS_T, MS_X,
+ MS_V, MS_XH, MS_VH, MS_E, FORCE_MAX, T_FORCE_MAX, P_GAS_MAX, P_LOWER_MAX, OVERLOAD_MAX,
+ SPOOL_TRAVEL_MAX, SPOOL_SPEED_MAX, RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE,
+ ENERGY_RESIDUAL, WORK, ENERGY0, STEPS, SAMPLES, VALVE_FOUND, VALVE_T) = range(34)
+OUT_SIZE = 34
+REYNOLDS_OUT = (RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE)
+"""The Reynolds maxima in lumped.passages.PASSAGES' order."""
+
+# Status codes of a landing's run.
+(RUNNING, REACHED_END, BOTTOMED_OUT, STEP_TOO_SMALL, CHATTERS, NOT_FINITE,
+ TOO_MANY_STEPS, SPLIT_FAILS) = 0, 1, 2, -1, -2, -3, -4, -5
+MAX_SEGMENTS = 5000
+MAX_STEPS = 10_000_000
+EVENT_TOLERANCE = 4.0 * np.finfo(float).eps     # brentq's xtol and rtol in solve_ivp's events
+EVENT_MAX_ITERATIONS = 200
+
+
+def compiled(function, **callees):
+    """``function`` compiled by numba from its own code, its named global callees replaced by
+    their compiled versions (the scalar kernels keep one copy of their formula)."""
+    scope = dict(function.__globals__)
+    scope.update(callees)
+    rebound = types.FunctionType(function.__code__, scope, function.__name__,
+                                 function.__defaults__, function.__closure__)
+    return numba.njit(cache=False)(rebound)
+
+
+_annulus_conductance = compiled(passages.annulus_conductance_kernel)
+_couette = compiled(passages.couette_flow_rate_kernel)
+_wall_force = compiled(passages.annulus_inner_wall_force_kernel)
+_disc_area = compiled(passages.disc_area_m2)
+_hole_reynolds = compiled(passages.hole_reynolds, disc_area_m2=_disc_area)
+_annulus_reynolds = compiled(passages.annulus_reynolds,
+                             annulus_flow_area_m2=compiled(passages.annulus_flow_area_m2))
+_polytropic_pressure = compiled(gas.polytropic_pressure)
+_column_pressure = compiled(gas.column_pressure, polytropic_pressure=_polytropic_pressure)
+_polytropic_energy = compiled(gas.polytropic_energy)
+# The orifice law and the gap law of the physical model, from their own code.
+_ldm_constants = compiled(passages._ldm_constants)
+_ldm_dip = compiled(passages._ldm_dip)
+_creeping = compiled(passages.creeping_hole_coefficient)
+_jet_reynolds = compiled(passages.jet_reynolds_kernel, _ldm_constants=_ldm_constants,
+                         _ldm_dip=_ldm_dip)
+_pressure_function = compiled(passages.orifice_pressure_function,
+                              creeping_hole_coefficient=_creeping,
+                              jet_reynolds_kernel=_jet_reynolds,
+                              _smootherstep=compiled(passages._smootherstep))
+_orifice_flow = compiled(
+    passages.orifice_flow_rate_kernel, creeping_hole_coefficient=_creeping,
+    _correlation_reynolds=compiled(passages._correlation_reynolds,
+                                   _ldm_constants=_ldm_constants, _ldm_dip=_ldm_dip),
+    _blend_reynolds=compiled(passages._blend_reynolds,
+                             orifice_pressure_function=_pressure_function),
+    orifice_pressure_function=_pressure_function)
+_annulus_area = compiled(passages.annulus_flow_area_m2)
+_gap_friction = compiled(
+    passages.gap_friction_kernel, annulus_conductance_kernel=_annulus_conductance,
+    annulus_flow_area_m2=_annulus_area,
+    annulus_laminar_friction_constant_kernel=compiled(
+        passages.annulus_laminar_friction_constant_kernel, annulus_flow_area_m2=_annulus_area,
+        annulus_conductance_kernel=_annulus_conductance),
+    churchill_friction_kernel=compiled(passages.churchill_friction_kernel))
+_friction_drop = compiled(passages.annulus_friction_drop_kernel,
+                          couette_flow_rate_kernel=_couette, gap_friction_kernel=_gap_friction)
+_gap_drop = compiled(passages.annulus_pressure_drop_parts_kernel,
+                     annulus_friction_drop_kernel=_friction_drop,
+                     annulus_flow_area_m2=_annulus_area)
+
+def cache_folder() -> Path:
+    """Where numba caches this module's compiled code: a folder named by the digest of the
+    sources compiled into it (this module, lumped.passages, lumped.gas), in lumped's
+    __pycache__ or, where that is not writable, in ~/.cache/hpbuffer."""
+    digest = hashlib.sha256()
+    for source in (__file__, passages.__file__, gas.__file__):
+        digest.update(Path(source).read_bytes())
+    name = f"numba-{digest.hexdigest()[:16]}"
+    here = Path(__file__).resolve().parent / "__pycache__"
+    if os.access(here if here.exists() else here.parent, os.W_OK):
+        return here / name
+    return Path.home() / ".cache" / "hpbuffer" / name
+
+
+_NUMBA_CACHE_DIR = numba.config.CACHE_DIR
+numba.config.CACHE_DIR = str(cache_folder())   # read by each cached function's definition
+_jit = numba.njit(cache=True)
+
+
+def parameter_vector(plant: Plant) -> np.ndarray:
+    """The plant's PARAMETER_FIELDS, its orifice law's entries and fresh warm-start slots as
+    one float array of PARAMETER_SIZE."""
+    out = np.zeros(PARAMETER_SIZE)
+    out[:len(PARAMETER_FIELDS)] = [float(getattr(plant, name)) for name in PARAMETER_FIELDS]
+    holes = plant.orifice
+    if holes is not None:
+        out[ORIFICE] = 1.0
+        for (d, n, length), hole_set in zip(
+                ((D_DAMPING, N_DAMPING, L_DAMPING), (D_FLOW, N_FLOW, L_FLOW),
+                 (D_SPOOL, N_SPOOL, L_SPOOL), (D_VALVE, N_VALVE, L_VALVE)),
+                (holes.inner_holes, holes.flow_hole, holes.spool_holes, holes.one_way_valve)):
+            out[d], out[n], out[length] = hole_set.diameter_m, hole_set.count, hole_set.length_m
+    out[MEMORY_EXPONENT], out[MEMORY_SHARE] = 2.0, 0.5     # lumped.split.SplitMemory()
+    return out
+
+
+def supports(plant: Plant) -> str:
+    """'' when this engine integrates the plant, else why not (the real gas, compressible oil,
+    an oil inertance, a spline taper)."""
+    if plant.real_gas is not None or plant.oil_chambers is not None:
+        return "the physical model's real gas or compressible oil"
+    if plant.inertance_inner_kg_m4 != 0.0 or plant.annulus_inertance_factor != 0.0:
+        return "an oil inertance"
+    if plant.bore_profile is not None:
+        return "a spline taper (the engine's bore is the linear taper)"
+    return ""
+
+
+SPLIT_TOLERANCE = 1e-13          # lumped.split.SPLIT_TOLERANCE
+SPLIT_MAX_ITERATIONS = 200       # lumped.split.SPLIT_MAX_ITERATIONS
+SHARP_EDGE_DISCHARGE_COEFFICIENT = 0.6   # lumped.split: a first guess of the drop only
+INNER, GROUP = 0, 1              # the two splits' residuals (:func:`_split_residual`)
+
+
+@_jit
+def _hole_flow(p, d, length, count, dp):
+    """lumped.split.hole_set_flow: (Q, dQ/d(dP)) of ``count`` holes at the drop ``dp``."""
+    q, slope = _orifice_flow(dp, p[d], p[length], p[DENSITY], p[VISCOSITY])
+    return p[count] * q, p[count] * slope
+
+
+@_jit
+def _split_residual(p, kind, x, geometry, target, byproducts):
+    """The residual and slope of lumped.split.inner_split (kind INNER, in x = ln |dP|; target
+    ln |Q|) or of lumped.split.spool_group_split (kind GROUP, in the annulus' flow x; target
+    the group's flow; ``geometry``: r_i, r_o, L, the wall's speed); its by-products at x into
+    ``byproducts`` (inner: the drop, the damping holes' flow, dQ/d(dP); group: the drop, the
+    valve's flow, the friction drop)."""
+    if kind == INNER:
+        drop = math.exp(x)
+        q_damping, damping_slope = _hole_flow(p, D_DAMPING, L_DAMPING, N_DAMPING, drop)
+        q_flow, flow_slope = _hole_flow(p, D_FLOW, L_FLOW, N_FLOW, drop)
+        total, slope = q_damping + q_flow, damping_slope + flow_slope
+        byproducts[0], byproducts[1], byproducts[2] = drop, q_damping, slope
+        return math.log(total) - target, drop * slope / total
+    drop, drop_slope, friction = _gap_drop(x, geometry[0], geometry[1], geometry[2],
+                                           p[DENSITY], p[VISCOSITY], geometry[3])
+    q_spool, spool_slope = _hole_flow(p, D_SPOOL, L_SPOOL, N_SPOOL, drop)
+    q_valve, valve_slope = 0.0, 0.0
+    if drop < 0.0:                                    # lumped.split.valve_flow
+        q_valve, valve_slope = _hole_flow(p, D_VALVE, L_VALVE, N_VALVE, drop)
+    byproducts[0], byproducts[1], byproducts[2] = drop, q_valve, friction
+    return x + q_spool + q_valve - target, 1.0 + (spool_slope + valve_slope) * drop_slope
+
+
+@_jit
+def _monotone_root(p, kind, geometry, target, lo, hi, guess, scale, byproducts):
+    """lumped.split.monotone_root of :func:`_split_residual` (``scale`` <= 0: the root's own);
+    a failure sets p[SPLIT_FAILED] and returns the last point."""
+    ends_lo, ends_hi = lo, hi
+    if lo == hi:
+        _split_residual(p, kind, lo, geometry, target, byproducts)
+        return lo
+    x = min(max(guess, lo), hi)
+    last_step = np.inf
+    for _ in range(SPLIT_MAX_ITERATIONS):
+        r, slope = _split_residual(p, kind, x, geometry, target, byproducts)
+        if r == 0.0:
+            return x
+        if r < 0.0:
+            lo = x
+        else:
+            hi = x
+        if not slope > 0.0:
+            p[SPLIT_FAILED] = 1.0
+            return x
+        new = x - r / slope
+        if not lo <= new <= hi or (abs(2.0 * r) > abs(last_step * slope)
+                                   and math.isfinite(hi - lo)):
+            new = 0.5 * (lo + hi)
+        last_step = new - x
+        tolerance = SPLIT_TOLERANCE * (abs(new) if scale <= 0.0 else scale)
+        if abs(new - x) <= tolerance:
+            pinned = False
+            for end, sign in ((ends_lo, -1.0), (ends_hi, 1.0)):
+                if abs(x - end) <= 4.0 * tolerance:
+                    pinned = True
+                    if sign * _split_residual(p, kind, end, geometry, target, byproducts)[0] < 0.0:
+                        p[SPLIT_FAILED] = 1.0
+            if pinned:
+                _split_residual(p, kind, x, geometry, target, byproducts)
+            return x
+        x = new
+    p[SPLIT_FAILED] = 1.0
+    return x
+
+
+@_jit
+def _inner_split(p, q_total, byproducts):
+    """lumped.split.inner_split: (drop, damping holes' flow, flow hole's flow)."""
+    if not math.isfinite(q_total):
+        p[SPLIT_FAILED] = 1.0
+        return 0.0, 0.0, 0.0
+    if q_total == 0.0:
+        return 0.0, 0.0, 0.0
+    magnitude = abs(q_total)
+    if p[MEMORY_FLOW] == 0.0:                       # SplitMemory.inner_guess
+        area = 0.0
+        for d, n in ((D_DAMPING, N_DAMPING), (D_FLOW, N_FLOW)):
+            area += p[n] * math.pi * p[d] ** 2 / 4.0
+        coefficient = p[DENSITY] / (2.0 * (SHARP_EDGE_DISCHARGE_COEFFICIENT * area) ** 2)
+        guess = coefficient * magnitude * magnitude
+    else:
+        guess = p[MEMORY_DROP] * (magnitude / p[MEMORY_FLOW]) ** p[MEMORY_EXPONENT]
+    geometry = np.zeros(4)
+    _monotone_root(p, INNER, geometry, math.log(magnitude), -np.inf, np.inf, math.log(guess),
+                   1.0, byproducts)
+    drop = byproducts[0]
+    p[MEMORY_FLOW], p[MEMORY_DROP] = magnitude, drop
+    p[MEMORY_EXPONENT] = magnitude / (drop * byproducts[2])
+    q_damping = math.copysign(byproducts[1], q_total)
+    return math.copysign(drop, q_total), q_damping, q_total - q_damping
+
+
+@_jit
+def _group_split(p, geometry, q_total, couette, byproducts):
+    """lumped.split.spool_group_split: (drop, spool holes', annulus', valve's flow, friction
+    drop)."""
+    if not math.isfinite(q_total + couette):
+        p[SPLIT_FAILED] = 1.0
+        return 0.0, 0.0, 0.0, 0.0, 0.0
+    driven = q_total - couette
+    q = _monotone_root(p, GROUP, geometry, q_total, min(q_total, 0.0, couette),
+                       max(q_total, 0.0, couette), couette + p[MEMORY_SHARE] * driven,
+                       max(abs(q_total), abs(couette)), byproducts)
+    if driven != 0.0:
+        p[MEMORY_SHARE] = min(max((q - couette) / driven, 0.0), 1.0)
+    drop, q_valve, friction = byproducts[0], byproducts[1], byproducts[2]
+    return drop, q_total - q - q_valve, q, q_valve, friction
+
+
+@_jit
+def evaluate(p, x, v, xh, vh, mode, out):
+    """The network and the bodies' accelerations at one state in one contact mode into ``out``
+    (the indices ACC ...): lumped.network.laminar_network below the polytrope of
+    lumped.network.network, and lumped.dynamics.accelerations without an inertance."""
+    r_i = p[GUIDE_RADIUS]
+    s = min(max(x / p[TAPER], 0.0), 1.0)
+    r_o = p[BORE_LARGE] + (p[BORE_SMALL] - p[BORE_LARGE]) * s
+    q_in = p[AREA] * v
+    length = p[ANNULUS_L0] + max(xh, 0.0)
+    mu = p[VISCOSITY]
+    q_couette = _couette(r_i, r_o, vh)
+    driving = q_in - p[SPOOL_AREA] * vh - q_couette
+    if p[ORIFICE] == 0.0:
+        p1 = _column_pressure(p[P0], p[COLUMN], x, p[POLY_N])
+        dp_2n = q_in / p[G_INNER] + p[R2_INNER] * q_in * abs(q_in)
+        g_ann = _annulus_conductance(r_i, r_o, length, mu) / p[ANNULUS_FACTOR]
+        g_valve = p[G_VALVE] if driving < 0.0 else 0.0
+        dp_n1 = driving / (p[G_SPOOL] + g_ann + g_valve)
+        q1 = p[G_SPOOL] * dp_n1
+        q4 = g_ann * dp_n1 + q_couette
+        q_valve = g_valve * dp_n1
+        wall = _wall_force(r_i, r_o, length, mu, dp_n1, vh)
+        q_damping = q_in * p[G_DAMPING] / p[G_INNER]
+        dissipation = dp_2n * q_in + dp_n1 * (q1 + q4 + q_valve) - wall * vh
+    else:       # lumped.network.physical_network of rigid oil and the polytrope
+        p1 = _polytropic_pressure(p[P0], p[AREA] * p[COLUMN], p[AREA] * (p[COLUMN] - x),
+                                  p[POLY_N])
+        byproducts = np.empty(3)
+        dp_2n, q_damping, q_flow = _inner_split(p, q_in, byproducts)
+        geometry = np.array([r_i, r_o, length, vh])
+        dp_n1, q1, q4, q_valve, friction = _group_split(p, geometry, q_in - p[SPOOL_AREA] * vh,
+                                                        q_couette, byproducts)
+        wall = _wall_force(r_i, r_o, length, mu, friction, vh)
+        dissipation = dp_2n * (q_damping + q_flow) + dp_n1 * (q1 + q4 + q_valve) - wall * vh
+    p_inner = p1 + dp_n1
+    p_lower = p_inner + dp_2n
+    m, m_h, g = p[MASS_BODY], p[MASS_SPOOL], p[GRAVITY]
+    f_body = (m + m_h) * g - p_lower * p[AREA]
+    f_spool = ((p_inner - p1) * p[SPOOL_AREA] - m_h * g - p[SPRING] * (p[PRELOAD] + xh) + wall)
+    m11, m12, m22 = m + m_h, -m_h, m_h
+    if mode == FREE:
+        det = m11 * m22 - m12 * m12
+        a, ah, reaction = (m22 * f_body - m12 * f_spool) / det, (m11 * f_spool
+                                                                 - m12 * f_body) / det, 0.0
+    else:
+        a, ah = f_body / m11, 0.0
+        push = m12 * a - f_spool
+        reaction = push if mode == SEATED else -push
+    out[ACC], out[SPOOL_ACC] = a, ah
+    out[DISSIPATION] = dissipation
+    out[P_LOWER], out[P_INNER], out[P_UPPER] = p_lower, p_inner, p1
+    out[Q_IN], out[Q_SPOOL], out[Q_ANNULUS], out[Q_VALVE] = q_in, q1, q4, q_valve
+    out[Q_DAMPING] = q_damping
+    out[BORE], out[DRIVING], out[REACTION], out[WALL] = r_o, driving, reaction, wall
+
+
+@_jit
+def _rate(p, y, mode, net, dydt):
+    """dy/dt into ``dydt`` (lumped.dynamics.rhs), the evaluation into ``net``."""
+    if not y[0] < p[COLUMN]:     # keeps the power real; the end-of-stroke event stops it
+        dydt[0], dydt[1], dydt[2], dydt[3], dydt[4] = y[1], 0.0, y[3], 0.0, 0.0
+        return
+    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    dydt[0], dydt[1], dydt[2] = y[1], net[ACC], y[3]
+    dydt[3], dydt[4] = net[SPOOL_ACC], net[DISSIPATION]
+
+
+@_jit
+def mechanical_energy(p, x, v, xh, vh):
+    """lumped.energy.mechanical_energy without an inertance, J."""
+    m, m_h, g = p[MASS_BODY], p[MASS_SPOOL], p[GRAVITY]
+    kinetic = 0.5 * m * v * v + 0.5 * m_h * (v - vh) ** 2
+    potential = -(m + m_h) * g * x + m_h * g * xh
+    return kinetic + potential + 0.5 * p[SPRING] * (p[PRELOAD] + xh) ** 2
+
+
+@_jit
+def stored_energy(p, x):
+    """lumped.energy.gas_energy, J."""
+    volume0 = p[AREA] * p[COLUMN]
+    return _polytropic_energy(p[P0], volume0, p[AREA] * (p[COLUMN] - x), p[POLY_N])
+
+
+@_jit
+def impact(p, v, vh):
+    """lumped.dynamics.impact without an inertance: (new body velocity m/s, energy lost J)."""
+    m11, m12, m22 = p[MASS_BODY] + p[MASS_SPOOL], -p[MASS_SPOOL], p[MASS_SPOOL]
+    return v + m12 * vh / m11, 0.5 * (m22 - m12 * m12 / m11) * vh * vh
+
+
+@_jit
+def _sample(p, t, y, net, out):
+    """Fold one history sample (its evaluation ``net``) into the running maxima of ``out``."""
+    force = net[P_LOWER] * p[AREA]
+    if force > out[FORCE_MAX]:
+        out[FORCE_MAX], out[T_FORCE_MAX] = force, t
+    out[P_GAS_MAX] = max(out[P_GAS_MAX], net[P_UPPER])
+    out[P_LOWER_MAX] = max(out[P_LOWER_MAX], net[P_LOWER])
+    out[OVERLOAD_MAX] = max(out[OVERLOAD_MAX], 1.0 - net[ACC] / p[GRAVITY])
+    out[SPOOL_TRAVEL_MAX] = max(out[SPOOL_TRAVEL_MAX], y[2])
+    out[SPOOL_SPEED_MAX] = max(out[SPOOL_SPEED_MAX], abs(y[3]))
+    rho, mu = p[DENSITY], p[VISCOSITY]
+    q_flow_hole = net[Q_IN] - net[Q_DAMPING]
+    reynolds = (_hole_reynolds(net[Q_DAMPING], p[D_DAMPING], rho, mu, p[N_DAMPING]),
+                _hole_reynolds(q_flow_hole, p[D_FLOW], rho, mu, p[N_FLOW]),
+                _hole_reynolds(net[Q_SPOOL], p[D_SPOOL], rho, mu, p[N_SPOOL]),
+                _annulus_reynolds(net[Q_ANNULUS], p[GUIDE_RADIUS], net[BORE], rho, mu),
+                _hole_reynolds(net[Q_VALVE], p[D_VALVE], rho, mu, p[N_VALVE]))
+    for k in range(5):
+        out[REYNOLDS_OUT[k]] = max(out[REYNOLDS_OUT[k]], reynolds[k])
+    balance = (out[ENERGY0] - mechanical_energy(p, y[0], y[1], y[2], y[3])
+               - stored_energy(p, y[0]) - y[4])
+    out[ENERGY_RESIDUAL] = max(out[ENERGY_RESIDUAL], abs(balance))
+    out[SAMPLES] += 1.0
+
+
+@_jit
+def _sample_state(p, t, y, mode, net, out):
+    """Evaluate the network at ``y`` in ``mode`` and fold the sample into ``out``."""
+    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    _sample(p, t, y, net, out)
+
+
+# Events: 0 maximum stroke, 1 valve opens (recorded), 2 end of stroke (terminal); free: 3 the
+# spool seats, 4 it hits its top (terminal); on a stop: 5 it leaves (terminal).
+MAX_STROKE, VALVE_OPENS, BOTTOM_OUT, SEATS, HITS_TOP, LEAVES = range(6)
+EVENT_DIRECTIONS = np.array([-1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
+
+
+@_jit
+def _event_value(p, k, y, mode, net):
+    """Event ``k``'s function at ``y`` (``net``: its evaluation in ``mode``)."""
+    if k == MAX_STROKE:
+        return y[1]
+    if k == VALVE_OPENS:
+        return net[DRIVING] if mode == FREE else p[AREA] * y[1]
+    if k == BOTTOM_OUT:
+        return y[0] - p[STROKE_END]
+    if k == SEATS:
+        return y[2]
+    if k == HITS_TOP:
+        return y[2] - p[TRAVEL]
+    return net[REACTION]
+
+
+@_jit
+def _watched(k, mode):
+    if k <= BOTTOM_OUT:
+        return True
+    if mode == FREE:
+        return k == SEATS or k == HITS_TOP
+    return k == LEAVES
+
+
+@_jit
+def _dense(y_old, h, q, theta, y):
+    """The step's dense output (scipy's RkDenseOutput) at the fraction ``theta`` into ``y``."""
+    for i in range(5):
+        acc = 0.0
+        power = theta
+        for j in range(4):
+            acc += q[i, j] * power
+            power *= theta
+        y[i] = y_old[i] + h * acc
+
+
+@_jit
+def _event_at(p, k, mode, t_old, y_old, h, q, t, y, net):
+    """Event ``k``'s function at instant ``t`` of the step (state into ``y``)."""
+    _dense(y_old, h, q, (t - t_old) / h, y)
+    if k == VALVE_OPENS or k == LEAVES:
+        evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    return _event_value(p, k, y, mode, net)
+
+
+@_jit
+def _locate(p, k, mode, t_old, y_old, h, q, a, b, fa, fb, y, net):
+    """The root of event ``k`` between the step's instants ``a`` and ``b`` where its function
+    is ``fa`` and ``fb`` (Illinois regula falsi, bisection safeguard, to solve_ivp's brentq
+    tolerance 4 eps)."""
+    side = 0
+    for _ in range(EVENT_MAX_ITERATIONS):
+        if fa == fb:
+            c = 0.5 * (a + b)
+        else:
+            c = b - fb * (b - a) / (fb - fa)
+            if not (min(a, b) < c < max(a, b)):
+                c = 0.5 * (a + b)
+        if abs(b - a) <= EVENT_TOLERANCE * (1.0 + abs(c)):
+            return c
+        fc = _event_at(p, k, mode, t_old, y_old, h, q, c, y, net)
+        if fc == 0.0:
+            return c
+        if (fc > 0.0) == (fb > 0.0):
+            b, fb = c, fc
+            if side == -1:
+                fa *= 0.5
+            side = -1
+        else:
+            a, fa = c, fc
+            if side == 1:
+                fb *= 0.5
+            side = 1
+    return 0.5 * (a + b)
+
+
+# Peaks located between the samples: those of lumped.events.PEAK_COLUMNS (the force, the
+# overload, the spool's travel and |speed|) and the Reynolds numbers of the spool holes and the
+# one-way valve (their flows spike at the spool's contacts and the valve's opening, which an
+# explicit step at rtol 1e-6 samples 2 % low).
+PEAK_COUNT = 6
+PEAK_WINDOW = 1e-2
+"""A step whose end sample lies within this fraction of a peak column's running maximum is
+searched for an interior peak (the reference searches the two steps beside its largest
+sample)."""
+PEAK_TIME_TOL_S = 1e-8       # lumped.events.PEAK_TIME_TOL_S
+GOLDEN = 0.5 * (3.0 - math.sqrt(5.0))
+
+
+@_jit
+def _peak_value(p, c, y, mode, net):
+    """Peak column ``c``'s value at ``y`` (``net`` filled when it needs the network)."""
+    if c == 2:
+        return y[2]
+    if c == 3:
+        return abs(y[3])
+    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    if c == 0:
+        return net[P_LOWER] * p[AREA]
+    if c == 1:
+        return 1.0 - net[ACC] / p[GRAVITY]
+    rho, mu = p[DENSITY], p[VISCOSITY]
+    if c == 4:
+        return _hole_reynolds(net[Q_SPOOL], p[D_SPOOL], rho, mu, p[N_SPOOL])
+    return _hole_reynolds(net[Q_VALVE], p[D_VALVE], rho, mu, p[N_VALVE])
+
+
+@_jit
+def _peak_in_step(p, c, mode, t_old, y_old, h, q, theta_end, y, net):
+    """The largest value of peak column ``c`` over the step's fraction [0, theta_end] by
+    golden-section search on the dense output (to PEAK_TIME_TOL_S); returns (theta, value)."""
+    lo, hi = 0.0, theta_end
+    tol = PEAK_TIME_TOL_S / h
+    x1 = lo + GOLDEN * (hi - lo)
+    x2 = hi - GOLDEN * (hi - lo)
+    _dense(y_old, h, q, x1, y)
+    f1 = _peak_value(p, c, y, mode, net)
+    _dense(y_old, h, q, x2, y)
+    f2 = _peak_value(p, c, y, mode, net)
+    for _ in range(200):
+        if hi - lo <= tol:
+            break
+        if f1 >= f2:
+            hi, x2, f2 = x2, x1, f1
+            x1 = lo + GOLDEN * (hi - lo)
+            _dense(y_old, h, q, x1, y)
+            f1 = _peak_value(p, c, y, mode, net)
+        else:
+            lo, x1, f1 = x1, x2, f2
+            x2 = hi - GOLDEN * (hi - lo)
+            _dense(y_old, h, q, x2, y)
+            f2 = _peak_value(p, c, y, mode, net)
+    return (x1, f1) if f1 >= f2 else (x2, f2)
+
+
+PEAK_OUT = (FORCE_MAX, OVERLOAD_MAX, SPOOL_TRAVEL_MAX, SPOOL_SPEED_MAX, RE_SPOOL, RE_VALVE)
+
+
+@_jit
+def _locate_peaks(p, mode, t_old, y_old, h, q, theta_end, start, end, out, y, net):
+    """Search the step (to ``theta_end``) for an interior peak of each peak column whose end
+    values ``start``, ``end`` lie near its running maximum; fold a peak that beats both ends
+    into the samples."""
+    for c in range(PEAK_COUNT):
+        if (c == 2 or c == 3) and mode != FREE:
+            continue            # on a stop the spool's travel and speed are constant
+        best = out[PEAK_OUT[c]]
+        ends = max(start[c], end[c])
+        if ends < best - PEAK_WINDOW * abs(best):
+            continue
+        theta, value = _peak_in_step(p, c, mode, t_old, y_old, h, q, theta_end, y, net)
+        if value > ends:
+            _dense(y_old, h, q, theta, y)
+            _sample_state(p, t_old + theta * h, y, mode, net, out)
+
+
+@_jit
+def _peak_values(p, y, mode, net, values):
+    """The peak columns' values at ``y`` from its evaluation ``net``."""
+    values[0] = net[P_LOWER] * p[AREA]
+    values[1] = 1.0 - net[ACC] / p[GRAVITY]
+    values[2] = y[2]
+    values[3] = abs(y[3])
+    rho, mu = p[DENSITY], p[VISCOSITY]
+    values[4] = _hole_reynolds(net[Q_SPOOL], p[D_SPOOL], rho, mu, p[N_SPOOL])
+    values[5] = _hole_reynolds(net[Q_VALVE], p[D_VALVE], rho, mu, p[N_VALVE])
+
+
+@_jit
+def _step_work(p, mode, y_old, h, q, theta_end, force_start, force_end, v_end, y, net):
+    """The buffer's work F v dt over the step's fraction [0, theta_end], J (Simpson's rule on
+    the dense output: the integral of F dx whose trapezoid over the samples the reference takes
+    where a landing has no maximum stroke)."""
+    _dense(y_old, h, q, 0.5 * theta_end, y)
+    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    middle = net[P_LOWER] * p[AREA] * y[1]
+    return theta_end * h / 6.0 * (force_start * y_old[1] + 4.0 * middle + force_end * v_end)
+
+
+DIP_SAMPLES = 4
+"""A terminal event whose function ends a step on the side it started, but near zero against
+its change over the step, is sampled at DIP_SAMPLES - 1 inner instants: a crossing and its
+return inside one step (the seat's reaction dipping below zero for a few ms) has no sign change
+at the step's ends, and the step may be longer than the dip."""
+
+
+@_jit
+def _dip(p, k, mode, t_old, y_old, h, q, g_old, y, net):
+    """The first crossing of terminal event ``k`` (in its direction) inside the step found by
+    sampling it (DIP_SAMPLES), located between the samples; NaN when none."""
+    t_a, g_a = t_old, g_old
+    for j in range(1, DIP_SAMPLES):
+        t_b = t_old + h * j / DIP_SAMPLES
+        g_b = _event_at(p, k, mode, t_old, y_old, h, q, t_b, y, net)
+        up = g_a <= 0.0 and g_b >= 0.0
+        down = g_a >= 0.0 and g_b <= 0.0
+        if (EVENT_DIRECTIONS[k] > 0.0 and up) or (EVENT_DIRECTIONS[k] < 0.0 and down):
+            return _locate(p, k, mode, t_old, y_old, h, q, t_a, t_b, g_a, g_b, y, net)
+        t_a, g_a = t_b, g_b
+    return np.nan
+
+
+@_jit
+def _rms(values):
+    return math.sqrt(np.mean(values * values))
+
+
+@_jit
+def _initial_step(p, t0, y0, f0, mode, t_bound, max_step, rtol, atol, net):
+    """scipy.integrate's select_initial_step for order 4."""
+    scale = atol + np.abs(y0) * rtol
+    d0, d1 = _rms(y0 / scale), _rms(f0 / scale)
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    interval = t_bound - t0
+    h0 = min(h0, interval)
+    y1 = y0 + h0 * f0
+    f1 = np.empty(5)
+    _rate(p, y1, mode, net, f1)
+    d2 = _rms((f1 - f0) / scale) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** 0.2
+    return min(100.0 * h0, h1, interval, max_step)
+
+
+@_jit
+def _next_mode(p, y, event, net):
+    """lumped.integration.next_mode: the mode after a terminal contact event and the state
+    after its impact (``y`` changed in place)."""
+    if event == SEATS or event == HITS_TOP:
+        y[2] = 0.0 if event == SEATS else p[TRAVEL]
+        y[1], loss = impact(p, y[1], y[3])
+        y[3] = 0.0
+        y[4] += loss
+        mode = SEATED if event == SEATS else AT_TOP
+        evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+        return mode if net[REACTION] > 0.0 else FREE
+    return FREE
+
+
+@_jit
+def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_tab, p_tab,
+                      atol_scale, out):
+    """Integrate one landing from touchdown state ``y_start`` in ``mode`` to ``t_end`` (s) and
+    fill ``out`` (the indices STATUS ...)."""
+    out[:] = 0.0
+    out[FORCE_MAX] = -np.inf
+    for i in (P_GAS_MAX, P_LOWER_MAX, OVERLOAD_MAX, SPOOL_TRAVEL_MAX, SPOOL_SPEED_MAX):
+        out[i] = -np.inf
+    atol = rtol * atol_scale
+    y = y_start.copy()
+    out[ENERGY0] = mechanical_energy(p, 0.0, y[1], y[2], 0.0)
+    net = np.empty(NET_SIZE)
+    scratch = np.empty(NET_SIZE)
+    k = np.empty((7, 5))
+    y_new, y_event, f = np.empty(5), np.empty(5), np.empty(5)
+    q = np.empty((5, 4))
+    g_old, g_new, roots = np.empty(6), np.empty(6), np.empty(6)
+    start, end = np.empty(PEAK_COUNT), np.empty(PEAK_COUNT)
+    t = 0.0
+    status = RUNNING
+    for _segment in range(MAX_SEGMENTS):
+        _sample_state(p, t, y, mode, net, out)
+        _rate(p, y, mode, net, f)
+        _peak_values(p, y, mode, net, start)
+        for e in range(6):
+            g_old[e] = _event_value(p, e, y, mode, net)
+        h_abs = _initial_step(p, t, y, f, mode, t_end, max_step, rtol, atol, scratch)
+        ended = -1
+        while status == RUNNING:
+            min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
+            h_abs = min(h_abs, max_step)
+            h_abs = max(h_abs, min_step)
+            rejected = False
+            while True:
+                if h_abs < min_step:
+                    status = STEP_TOO_SMALL
+                    break
+                t_new = min(t + h_abs, t_end)
+                h = t_new - t
+                k[0] = f
+                for s in range(1, 6):
+                    for i in range(5):
+                        acc = 0.0
+                        for j in range(s):
+                            acc += a_tab[s, j] * k[j, i]
+                        y_new[i] = y[i] + h * acc
+                    _rate(p, y_new, mode, net, k[s])
+                for i in range(5):
+                    acc = 0.0
+                    for j in range(6):
+                        acc += b_tab[j] * k[j, i]
+                    y_new[i] = y[i] + h * acc
+                _rate(p, y_new, mode, net, k[6])
+                norm = 0.0
+                for i in range(5):
+                    err = 0.0
+                    for j in range(7):
+                        err += e_tab[j] * k[j, i]
+                    scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
+                    norm += (h * err / scale) ** 2
+                norm = math.sqrt(norm / 5.0)
+                if norm < 1.0:
+                    factor = 10.0 if norm == 0.0 else min(10.0, 0.9 * norm ** -0.2)
+                    if rejected:
+                        factor = min(1.0, factor)
+                    h_abs *= factor
+                    break
+                h_abs *= max(0.2, 0.9 * norm ** -0.2)
+                rejected = True
+            if status != RUNNING:
+                break
+            out[STEPS] += 1.0
+            for i in range(5):
+                if not math.isfinite(y_new[i]):
+                    status = NOT_FINITE
+            if p[SPLIT_FAILED] != 0.0:
+                status = SPLIT_FAILS
+            if status != RUNNING:
+                break
+            # dense output of the step: Q = K^T P
+            for i in range(5):
+                for j in range(4):
+                    acc = 0.0
+                    for s in range(7):
+                        acc += k[s, i] * p_tab[s, j]
+                    q[i, j] = acc
+            # the events whose functions changed sign over the step (solve_ivp's rule)
+            first_terminal, t_terminal = -1, np.inf
+            for e in range(6):
+                g_new[e] = _event_value(p, e, y_new, mode, net)
+                roots[e] = np.nan
+                if not _watched(e, mode):
+                    continue
+                up = g_old[e] <= 0.0 and g_new[e] >= 0.0
+                down = g_old[e] >= 0.0 and g_new[e] <= 0.0
+                if (EVENT_DIRECTIONS[e] > 0.0 and up) or (EVENT_DIRECTIONS[e] < 0.0 and down):
+                    roots[e] = _locate(p, e, mode, t, y, h, q, t, t_new, g_old[e], g_new[e],
+                                       y_event, scratch)
+                elif e >= BOTTOM_OUT and (min(abs(g_old[e]), abs(g_new[e]))
+                                          < abs(g_new[e] - g_old[e])):
+                    roots[e] = _dip(p, e, mode, t, y, h, q, g_old[e], y_event, scratch)
+            if not math.isnan(roots[MAX_STROKE]) and math.isnan(roots[BOTTOM_OUT]):
+                # the stroke may pass the end and turn back inside one step: no sign change of
+                # the end's event at the step's ends, but the maximum stroke lies beyond it
+                _dense(y, h, q, (roots[MAX_STROKE] - t) / h, y_event)
+                g_turn = _event_value(p, BOTTOM_OUT, y_event, mode, scratch)
+                if g_turn >= 0.0 and g_old[BOTTOM_OUT] <= 0.0:
+                    roots[BOTTOM_OUT] = _locate(p, BOTTOM_OUT, mode, t, y, h, q, t,
+                                                roots[MAX_STROKE], g_old[BOTTOM_OUT], g_turn,
+                                                y_event, scratch)
+            for e in range(BOTTOM_OUT, 6):
+                if not math.isnan(roots[e]) and roots[e] < t_terminal:
+                    first_terminal, t_terminal = e, roots[e]
+            for e in range(2):      # recorded events up to the first terminal one
+                if math.isnan(roots[e]) or roots[e] > t_terminal:
+                    continue
+                _dense(y, h, q, (roots[e] - t) / h, y_event)
+                if e == MAX_STROKE and out[MS_FOUND] == 0.0:
+                    out[MS_FOUND], out[MS_T] = 1.0, roots[e]
+                    for i in range(5):
+                        out[MS_X + i] = y_event[i]
+                if e == VALVE_OPENS and out[VALVE_FOUND] == 0.0:
+                    out[VALVE_FOUND], out[VALVE_T] = 1.0, roots[e]
+                _sample_state(p, roots[e], y_event, mode, scratch, out)
+            if first_terminal >= 0:
+                theta_end = (t_terminal - t) / h
+                _dense(y, h, q, theta_end, y_new)
+                evaluate(p, y_new[0], y_new[1], y_new[2], y_new[3], mode, net)
+                _peak_values(p, y_new, mode, net, end)
+                _locate_peaks(p, mode, t, y, h, q, theta_end, start, end, out, y_event,
+                              scratch)
+                out[WORK] += _step_work(p, mode, y, h, q, theta_end, start[0], end[0],
+                                        y_new[1], y_event, scratch)
+                t = t_terminal
+                y[:] = y_new
+                _sample_state(p, t, y, mode, net, out)
+                ended = first_terminal
+                if ended == BOTTOM_OUT:
+                    status = BOTTOMED_OUT
+                break
+            _peak_values(p, y_new, mode, net, end)
+            _locate_peaks(p, mode, t, y, h, q, 1.0, start, end, out, y_event, scratch)
+            out[WORK] += _step_work(p, mode, y, h, q, 1.0, start[0], end[0], y_new[1], y_event,
+                                    scratch)
+            _sample(p, t_new, y_new, net, out)
+            start[:] = end
+            t = t_new
+            y[:] = y_new
+            f[:] = k[6]
+            g_old[:] = g_new
+            if t >= t_end:
+                status = REACHED_END
+            if out[STEPS] > MAX_STEPS:
+                status = TOO_MANY_STEPS
+        if status != RUNNING:
+            break
+        mode = _next_mode(p, y, ended, scratch)
+    else:
+        status = CHATTERS
+    out[STATUS], out[T_LAST], out[MODE_LAST] = status, t, mode
+    for i in range(5):
+        out[X_LAST + i] = y[i]
+
+
+@_jit
+def integrate_many(params, y_start, modes, t_end, rtol, max_step, a_tab, b_tab, e_tab, p_tab,
+                   atol_scale):
+    """Every landing of the batch (one row of ``params`` and ``y_start`` each); the OUT_SIZE
+    results of each, one row per landing."""
+    n = params.shape[0]
+    out = np.empty((n, OUT_SIZE))
+    for i in range(n):
+        integrate_landing(params[i], y_start[i], modes[i], t_end[i], rtol[i], max_step[i],
+                          a_tab, b_tab, e_tab, p_tab, atol_scale, out[i])
+    return out
+
+
+def tableau() -> tuple[np.ndarray, ...]:
+    """Dormand-Prince 5(4) as scipy's RK45 holds it: A (6 x 6, padded), B, E, P (the nodes C
+    are not needed: the equations do not depend on time)."""
+    a = np.zeros((6, 6))
+    a[:, :5] = RK45.A
+    return (a, np.asarray(RK45.B, float), np.asarray(RK45.E, float), np.asarray(RK45.P, float))
+
+
+numba.config.CACHE_DIR = _NUMBA_CACHE_DIR      # the cached functions above keep their folder
