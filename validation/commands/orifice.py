@@ -21,9 +21,9 @@ def register(subparsers) -> None:
                         help="chamber length, m (default: flow2d.cases.CHAMBER_SIZE_IN_HOLE_RADII "
                              "hole radii)")
     parser.add_argument("--downstream-length", type=float, metavar="M",
-                        help="downstream chamber length, m (default: --chamber-length; with "
-                             "--reynolds: doubled from it until R changes by < 0.2 %% when "
-                             "doubled)")
+                        help="downstream chamber length, m (default: above hole Re 10 and "
+                             "with --reynolds, doubled from --chamber-length until R changes by "
+                             "< 0.2 %% when doubled; below, --chamber-length)")
     add_oil_options(parser)
     flow = parser.add_mutually_exclusive_group(required=True)
     flow.add_argument("--flow-rate", type=float, metavar="M3_S", help="volume flow rate, m^3/s")
