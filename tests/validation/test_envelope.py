@@ -173,7 +173,8 @@ def test_a_bad_spec_is_one_error_naming_its_entry(tmp_path, capsys, text, messag
 
 @pytest.mark.parametrize("jobs", ["1", "2"])
 def test_a_stopped_envelope_leaves_the_earlier_result(tmp_path, jobs):
-    """Ctrl-C (SIGINT) during the landings, in process or on a LocalCluster: the command ends
+    """Ctrl-C (SIGINT) during the landings (2^16 base samples: minutes of landings even on the
+    compiled engine), in process or on a LocalCluster: the command ends
     within seconds, the earlier --out folder is as it was, no staging folder is left beside
     it."""
     spec = _spec(tmp_path, SPEED + MASS)
@@ -182,7 +183,7 @@ def test_a_stopped_envelope_leaves_the_earlier_result(tmp_path, jobs):
                  "--no-progress", "--no-figures", "--out", str(out)]) == 0
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     process = subprocess.Popen([sys.executable, "-m", "validation.cli", "envelope", "--spec",
-                                str(spec), "--samples", "512", "--jobs", jobs, "--no-progress",
+                                str(spec), "--samples", "65536", "--jobs", jobs, "--no-progress",
                                 "--out", str(out)], cwd=ROOT, stderr=subprocess.PIPE,
                                text=True)
     time.sleep(6.0)

@@ -7,6 +7,9 @@ rows AB_i (A with input i from B), and B. Each input's column goes through its i
 """
 from __future__ import annotations
 
+import sys
+import warnings
+
 import numpy as np
 import pandas as pd
 from SALib.sample import sobol as sobol_sample
@@ -27,6 +30,11 @@ def problem(distributions: tuple[Distribution, ...]) -> dict:
             "bounds": [[0.0, 1.0]] * len(distributions)}
 
 
+POWER_OF_TWO_NOTE = ("hpbuffer envelope: --samples {n} is not a power of 2; Sobol' points keep "
+                     "their balance (and the indices their accuracy) at powers of 2, e.g. "
+                     "{below} or {above}")
+
+
 def saltelli_sample(distributions: tuple[Distribution, ...], base_samples: int,
                     seed: int) -> tuple[np.ndarray, list[str]]:
     """(values, blocks): N (D + 2) rows of the inputs' values (SI) and each row's block."""
@@ -34,8 +42,14 @@ def saltelli_sample(distributions: tuple[Distribution, ...], base_samples: int,
         raise ParameterError(f"--samples must be at least 2, got {base_samples}")
     if seed < 0:
         raise ParameterError(f"--seed must be a whole number >= 0, got {seed}")
-    unit = sobol_sample.sample(problem(distributions), base_samples, calc_second_order=False,
-                               scramble=True, seed=seed)
+    with warnings.catch_warnings():   # said once in our words instead (POWER_OF_TWO_NOTE)
+        warnings.filterwarnings("ignore", message="The balance properties of Sobol",
+                                category=UserWarning)
+        unit = sobol_sample.sample(problem(distributions), base_samples,
+                                   calc_second_order=False, scramble=True, seed=seed)
+    if base_samples & (base_samples - 1):
+        print(POWER_OF_TWO_NOTE.format(n=base_samples, below=1 << (base_samples.bit_length() - 1),
+                                       above=1 << base_samples.bit_length()), file=sys.stderr)
     values = np.column_stack([d.ppf(unit[:, i]) for i, d in enumerate(distributions)])
     names = [d.name for d in distributions]
     blocks = ["A"] + [f"AB_{name}" for name in names] + ["B"]

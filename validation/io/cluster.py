@@ -86,7 +86,7 @@ def run_on_cluster(buffer: BufferParameters, batches: Sequence[pd.DataFrame], sc
         if scheduler == LOCAL:
             cluster = distributed.LocalCluster(n_workers=jobs, threads_per_worker=1,
                                                processes=True, dashboard_address=None,
-                                               silence_logs=logging.ERROR)
+                                               silence_logs=logging.CRITICAL)   # failures are ours to report (BatchError)
             address = cluster.scheduler_address
         else:
             address = scheduler
