@@ -22,7 +22,10 @@ import math
 from dataclasses import dataclass
 
 from lumped.errors import ParameterError
-from lumped.passages import law_discharge_coefficient, orifice_pressure_function
+from lumped.passages import (annulus_flow_area_m2, annulus_friction_drop_kernel,
+                             annulus_pressure_drop_parts_kernel, couette_flow_rate_kernel,
+                             law_discharge_coefficient, orifice_flow_rate_kernel,
+                             orifice_pressure_drop_kernel, orifice_pressure_function)
 
 MONOTONE_SAMPLES_PER_INTERVAL = 40
 """Points per table interval at which the calibrated law's monotonicity is checked."""
@@ -133,3 +136,69 @@ def friction_correction(table: PassageTable) -> LogCorrection:
     correction = log_correction(table, (1.0,) * len(table.values), what)
     _check_increasing(correction, lambda re, dy: 1.0 + dy, what)
     return correction
+
+
+# The calibrated laws, built on the laws' own kernels (lumped.passages keeps one copy of each
+# formula, and its kernels stay as lumped.compiled compiles them).
+INVERSE_TOLERANCE = 1e-14      # Newton in ln Q: stop once a step is below this
+INVERSE_MAX_ITERATIONS = 60
+
+
+def corrected_hole_drop(q: float, d: float, length: float, rho: float, mu: float,
+                        correction: LogCorrection) -> tuple[float, float]:
+    """(dP in Pa, d(dP)/dQ in Pa s m^-3) of one hole at the flow ``q`` (m^3/s) under a C_d
+    correction: the law's dP times w = exp(-2 y(ln Re)) (C_d,cal = C_d,law e^y), so
+    d(dP)/dQ = w (dP_law' - 2 dP_law y' / Q) (unchecked)."""
+    drop, slope = orifice_pressure_drop_kernel(q, d, length, rho, mu)
+    if q == 0.0:
+        return 0.0, math.exp(-2.0 * correction.log_ratio(-math.inf)[0]) * slope
+    reynolds = 4.0 * rho * abs(q) / (math.pi * mu * d)
+    y, dy = correction.log_ratio(math.log(reynolds))
+    weight = math.exp(-2.0 * y)
+    return weight * drop, weight * (slope - 2.0 * abs(drop) * dy / abs(q))
+
+
+def corrected_hole_flow(dp: float, d: float, length: float, rho: float, mu: float,
+                        correction: LogCorrection) -> tuple[float, float]:
+    """The inverse of :func:`corrected_hole_drop`: (Q in m^3/s, dQ/d(dP)) at the signed drop
+    ``dp`` (Pa). Newton in u = ln |Q| on ln dP_cal(Q) - ln |dp|, bracketed by the law's own
+    inverse at |dp| exp(2 y_min) and |dp| exp(2 y_max) (the interpolant stays within its
+    data), bisection when a step leaves the bracket (unchecked)."""
+    if dp == 0.0:
+        return 0.0, 1.0 / corrected_hole_drop(0.0, d, length, rho, mu, correction)[1]
+    target = abs(dp)
+    y_min, y_max = correction.bounds()
+    lo = math.log(orifice_flow_rate_kernel(target * math.exp(2.0 * y_min), d, length, rho, mu)[0])
+    hi = math.log(orifice_flow_rate_kernel(target * math.exp(2.0 * y_max), d, length, rho, mu)[0])
+    u = math.log(orifice_flow_rate_kernel(target, d, length, rho, mu)[0])
+    u = min(max(u, lo), hi)
+    log_target = math.log(target)
+    for _ in range(INVERSE_MAX_ITERATIONS):
+        q = math.exp(u)
+        drop, slope = corrected_hole_drop(q, d, length, rho, mu, correction)
+        g = math.log(drop) - log_target
+        lo, hi = (u, hi) if g < 0.0 else (lo, u)
+        step = g / (q * slope / drop)
+        if abs(step) <= INVERSE_TOLERANCE * max(1.0, abs(u)):
+            q = math.exp(u - step)
+            return math.copysign(q, dp), 1.0 / slope
+        u = u - step if lo < u - step < hi else 0.5 * (lo + hi)
+    raise ParameterError(f"calibrated orifice law: no inverse at dP={dp!r} Pa (d={d!r} m)")
+
+
+def corrected_gap_parts(q: float, r_i: float, r_o: float, length: float, rho: float, mu: float,
+                        u: float, correction: LogCorrection) -> tuple[float, float, float]:
+    """(dP, d(dP)/dQ, friction part) of the annulus (lumped.passages.
+    annulus_pressure_drop_parts_kernel) with its friction part times F = exp(y(ln Re_p)), Re_p
+    = rho |Q_p| D_h / (A mu) of the pressure-driven flow Q_p = Q - Q_U (unchecked, SI)."""
+    drop, slope, friction = annulus_pressure_drop_parts_kernel(q, r_i, r_o, length, rho, mu, u)
+    friction_slope = annulus_friction_drop_kernel(q, r_i, r_o, length, rho, mu, u)[1]
+    driven = abs(q - couette_flow_rate_kernel(r_i, r_o, u))
+    if driven == 0.0:
+        factor = math.exp(correction.log_ratio(-math.inf)[0])
+        return drop, slope + (factor - 1.0) * friction_slope, 0.0
+    reynolds = rho * driven * 2.0 * (r_o - r_i) / (annulus_flow_area_m2(r_i, r_o) * mu)
+    y, dy = correction.log_ratio(math.log(reynolds))
+    factor = math.exp(y)
+    new_slope = factor * (friction_slope + abs(friction) * dy / driven)
+    return drop + (factor - 1.0) * friction, slope - friction_slope + new_slope, factor * friction

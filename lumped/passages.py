@@ -502,30 +502,15 @@ def law_discharge_coefficient(reynolds: float, length_over_diameter: float) -> f
     return re / math.sqrt(orifice_pressure_function(re, ratio)[0])
 
 
-def corrected_pressure_function(reynolds: float, ratio: float,
-                                correction=None) -> tuple[float, float]:
-    """Phi(Re) and dPhi/dRe of :func:`orifice_pressure_function`, times exp(-2 y(ln Re)) with
-    y = ln(C_d,table / C_d,law) of a calibration's ``correction`` (``log_ratio(ln Re) -> (y,
-    dy/d ln Re)``, :mod:`lumped.discharge`; None: the law itself); unchecked, Re >= 0."""
-    phi, phi_slope = orifice_pressure_function(reynolds, ratio)
-    if correction is None:
-        return phi, phi_slope
-    y, dy = correction.log_ratio(math.log(reynolds) if reynolds > 0.0 else -math.inf)
-    weight = math.exp(-2.0 * y)
-    slope = phi_slope - (2.0 * phi * dy / reynolds if reynolds > 0.0 else 0.0)
-    return weight * phi, weight * slope
-
-
 def orifice_pressure_drop_kernel(q: float, d: float, length: float, rho: float,
-                                 mu: float, correction=None) -> tuple[float, float]:
+                                 mu: float) -> tuple[float, float]:
     """Unchecked kernel of :func:`orifice_pressure_drop_Pa`: (dP in Pa, d(dP)/dQ in Pa s m^-3).
 
     With Re = 4 rho |Q| / (pi mu d): dP = sign(Q) mu^2 Phi(Re) / (2 rho d^2) and
-    d(dP)/dQ = 2 mu Phi'(Re) / (pi d^3) (:func:`orifice_pressure_function`; with a calibration's
-    ``correction`` :func:`corrected_pressure_function`).
+    d(dP)/dQ = 2 mu Phi'(Re) / (pi d^3) (:func:`orifice_pressure_function`).
     """
     reynolds = 4.0 * rho * abs(q) / (math.pi * mu * d)
-    phi, phi_slope = corrected_pressure_function(reynolds, length / d, correction)
+    phi, phi_slope = orifice_pressure_function(reynolds, length / d)
     return (math.copysign(mu * mu * phi / (2.0 * rho * d * d), q),
             2.0 * mu * phi_slope / (math.pi * d**3))
 
@@ -564,54 +549,17 @@ def _blend_reynolds(target: float, ratio: float, ends: tuple[float, float]) -> f
 
 
 def orifice_flow_rate_kernel(dp: float, d: float, length: float, rho: float,
-                             mu: float, correction=None) -> tuple[float, float]:
+                             mu: float) -> tuple[float, float]:
     """Unchecked inverse of :func:`orifice_pressure_drop_kernel`: the flow Q (m^3/s) of one hole
     at the signed drop ``dp`` (Pa), and dQ/d(dP) (m^3 s^-1 Pa^-1).
 
     dP fixes Phi = 2 rho d^2 |dP| / mu^2 = Re_i^2, the jet Reynolds number squared, so that
     where the correlation holds (Re >= 10) Re = C_d(Re_i) Re_i is explicit, as the source states
     it; in the creeping range (Re <= 1) Re = Phi / (12 pi + 64 L/d); in the blend between them
-    a bracketed Newton (:func:`_blend_reynolds`). With a calibration's ``correction``
-    (:func:`corrected_pressure_function`) a bracketed Newton in ln Re
-    (:func:`_corrected_reynolds`).
+    a bracketed Newton (:func:`_blend_reynolds`).
     """
     ratio = length / d
     target = 2.0 * rho * d * d * abs(dp) / (mu * mu)
-    if correction is not None:
-        reynolds, phi_slope = _corrected_reynolds(target, ratio, correction)
-    else:
-        reynolds, phi_slope = _law_reynolds(target, ratio)
-    return (math.copysign(reynolds * math.pi * mu * d / (4.0 * rho), dp),
-            math.pi * d**3 / (2.0 * mu * phi_slope))
-
-
-def _corrected_reynolds(target: float, ratio: float, correction) -> tuple[float, float]:
-    """The Re where Phi(Re) exp(-2 y) = ``target`` and dPhi_cal/dRe there (Newton in ln Re,
-    bracketed by the law's own inverse at target exp(2 y_min) and target exp(2 y_max): the
-    interpolant stays within its data)."""
-    if target == 0.0:
-        return 0.0, corrected_pressure_function(0.0, ratio, correction)[1]
-    y_min, y_max = correction.bounds()
-    lo = math.log(_law_reynolds(target * math.exp(2.0 * y_min), ratio)[0])
-    hi = math.log(_law_reynolds(target * math.exp(2.0 * y_max), ratio)[0])
-    first = correction.log_ratio(math.log(_law_reynolds(target, ratio)[0]))[0]
-    u = min(max(math.log(_law_reynolds(target * math.exp(2.0 * first), ratio)[0]), lo), hi)
-    log_target = math.log(target)
-    for _ in range(ORIFICE_INVERSE_MAX_ITERATIONS):
-        re = math.exp(u)
-        phi, slope = corrected_pressure_function(re, ratio, correction)
-        g = math.log(phi) - log_target
-        lo, hi = (u, hi) if g < 0.0 else (lo, u)
-        step = g / (re * slope / phi)
-        if abs(step) <= ORIFICE_INVERSE_TOLERANCE * max(1.0, abs(u)):
-            return math.exp(u - step), slope
-        u = u - step if lo < u - step < hi else 0.5 * (lo + hi)
-    raise ParameterError(f"calibrated orifice law: no inverse at Phi={target!r}, "
-                         f"length_over_diameter={ratio!r}")
-
-
-def _law_reynolds(target: float, ratio: float) -> tuple[float, float]:
-    """The Re where the law's Phi(Re) = ``target`` and dPhi/dRe there (unchecked)."""
     creeping = creeping_hole_coefficient(ratio)
     low, high = ORIFICE_BLEND_REYNOLDS
     if target <= creeping * low:
@@ -624,7 +572,8 @@ def _law_reynolds(target: float, ratio: float) -> tuple[float, float]:
         else:
             reynolds = _blend_reynolds(target, ratio, (reynolds, target / creeping))
             phi_slope = orifice_pressure_function(reynolds, ratio)[1]
-    return reynolds, phi_slope
+    return (math.copysign(reynolds * math.pi * mu * d / (4.0 * rho), dp),
+            math.pi * d**3 / (2.0 * mu * phi_slope))
 
 
 def orifice_flow_rate_m3_s(pressure_drop_Pa: float, diameter_m: float, length_m: float,
@@ -792,35 +741,22 @@ def gap_friction_kernel(q: float, r_i: float, r_o: float, length: float, rho: fl
 
 
 def annulus_friction_drop_kernel(q: float, r_i: float, r_o: float, length: float, rho: float,
-                                 mu: float, u: float = 0.0,
-                                 correction=None) -> tuple[float, float]:
+                                 mu: float, u: float = 0.0) -> tuple[float, float]:
     """The wall-friction part sign(Q_p) dP_f(|Q_p|) of :func:`annulus_pressure_drop_Pa` and its
     derivative with respect to Q (Pa, Pa s m^-3; unchecked): the drop along the gap that drives
-    its profile (the minor losses sit at its ends). A calibration's ``correction``
-    (:mod:`lumped.discharge`, ``log_ratio(ln Re) -> (ln F, d ln F / d ln Re)``) multiplies dP_f
-    by F at the Reynolds number rho |Q_p| D_h / (A mu) of the pressure-driven flow."""
+    its profile (the minor losses sit at its ends)."""
     pressure_driven = q - couette_flow_rate_kernel(r_i, r_o, u)
-    magnitude = abs(pressure_driven)
-    friction, friction_slope = gap_friction_kernel(magnitude, r_i, r_o, length, rho, mu)
-    if correction is not None and magnitude > 0.0:
-        reynolds = rho * magnitude * 2.0 * (r_o - r_i) / (annulus_flow_area_m2(r_i, r_o) * mu)
-        log_factor, log_slope = correction.log_ratio(math.log(reynolds))
-        factor = math.exp(log_factor)
-        friction_slope = factor * (friction_slope + friction * log_slope / magnitude)
-        friction *= factor
-    elif correction is not None:
-        friction_slope *= math.exp(correction.log_ratio(-math.inf)[0])
+    friction, friction_slope = gap_friction_kernel(abs(pressure_driven), r_i, r_o, length,
+                                                   rho, mu)
     return math.copysign(friction, pressure_driven), friction_slope
 
 
 def annulus_pressure_drop_parts_kernel(q: float, r_i: float, r_o: float, length: float,
-                                       rho: float, mu: float, u: float = 0.0, correction=None
+                                       rho: float, mu: float, u: float = 0.0
                                        ) -> tuple[float, float, float]:
     """(dP, d(dP)/dQ, the friction part of dP) of :func:`annulus_pressure_drop_Pa` (Pa,
-    Pa s m^-3, Pa; unchecked): friction (times a calibration's ``correction``, see
-    :func:`annulus_friction_drop_kernel`) plus the entrance and exit losses."""
-    friction, friction_slope = annulus_friction_drop_kernel(q, r_i, r_o, length, rho, mu, u,
-                                                            correction)
+    Pa s m^-3, Pa; unchecked): friction plus the entrance and exit losses."""
+    friction, friction_slope = annulus_friction_drop_kernel(q, r_i, r_o, length, rho, mu, u)
     area = annulus_flow_area_m2(r_i, r_o)
     minor = (GAP_ENTRANCE_LOSS_COEFFICIENT + GAP_EXIT_LOSS_COEFFICIENT) * rho / (area * area)
     return friction + 0.5 * minor * q * abs(q), friction_slope + minor * abs(q), friction

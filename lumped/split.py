@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
+from lumped.discharge import corrected_gap_parts, corrected_hole_drop, corrected_hole_flow
 from lumped.errors import IntegrationError
 from lumped.passages import (annulus_friction_drop_kernel, annulus_pressure_drop_parts_kernel,
                              orifice_flow_rate_kernel, orifice_pressure_drop_kernel)
@@ -56,36 +57,56 @@ class GapGeometry(NamedTuple):
     outer_radius_m: float
     length_m: float
     wall_speed_m_s: float
-    friction_correction: object = None   # lumped.discharge.friction_correction, or None
+
+
+class CalibratedGap(NamedTuple):
+    """:class:`GapGeometry` with a calibration's friction multiplier
+    (:func:`lumped.discharge.friction_correction`): the same four fields, then the correction
+    (a type of its own, so that GapGeometry stays four floats)."""
+    inner_radius_m: float
+    outer_radius_m: float
+    length_m: float
+    wall_speed_m_s: float
+    friction_correction: object
 
 
 def hole_set_drop(holes: HoleSet, q: float, rho: float, mu: float) -> tuple[float, float]:
     """(dP in Pa, d(dP)/dQ in Pa s m^-3) of a hole set carrying the total flow ``q`` (m^3/s)."""
-    drop, slope = orifice_pressure_drop_kernel(q / holes.count, holes.diameter_m,
-                                               holes.length_m, rho, mu, holes.correction)
+    if holes.correction is None:
+        drop, slope = orifice_pressure_drop_kernel(q / holes.count, holes.diameter_m,
+                                                   holes.length_m, rho, mu)
+    else:
+        drop, slope = corrected_hole_drop(q / holes.count, holes.diameter_m, holes.length_m,
+                                          rho, mu, holes.correction)
     return drop, slope / holes.count
 
 
 def hole_set_flow(holes: HoleSet, dp: float, rho: float, mu: float) -> tuple[float, float]:
     """(Q in m^3/s, dQ/d(dP) in m^3 s^-1 Pa^-1) of a hole set at the drop ``dp`` (Pa)."""
-    q, slope = orifice_flow_rate_kernel(dp, holes.diameter_m, holes.length_m, rho, mu,
-                                        holes.correction)
+    if holes.correction is None:
+        q, slope = orifice_flow_rate_kernel(dp, holes.diameter_m, holes.length_m, rho, mu)
+    else:
+        q, slope = corrected_hole_flow(dp, holes.diameter_m, holes.length_m, rho, mu,
+                                       holes.correction)
     return holes.count * q, holes.count * slope
 
 
 def gap_drop(gap: GapGeometry, q: float, rho: float, mu: float) -> tuple[float, float, float]:
     """(dP in Pa, d(dP)/dQ, its friction part in Pa) of the annulus carrying ``q`` (m^3/s,
     with its dragged flow)."""
+    if isinstance(gap, CalibratedGap):
+        return corrected_gap_parts(q, gap.inner_radius_m, gap.outer_radius_m, gap.length_m,
+                                   rho, mu, gap.wall_speed_m_s, gap.friction_correction)
     return annulus_pressure_drop_parts_kernel(q, gap.inner_radius_m, gap.outer_radius_m,
-                                              gap.length_m, rho, mu, gap.wall_speed_m_s,
-                                              gap.friction_correction)
+                                              gap.length_m, rho, mu, gap.wall_speed_m_s)
 
 
 def gap_friction_drop(gap: GapGeometry, q: float, rho: float, mu: float) -> float:
     """The friction part of :func:`gap_drop` in Pa (the drop along the gap's walls)."""
+    if isinstance(gap, CalibratedGap):
+        return gap_drop(gap, q, rho, mu)[2]
     return annulus_friction_drop_kernel(q, gap.inner_radius_m, gap.outer_radius_m,
-                                        gap.length_m, rho, mu, gap.wall_speed_m_s,
-                                        gap.friction_correction)[0]
+                                        gap.length_m, rho, mu, gap.wall_speed_m_s)[0]
 
 
 def monotone_root(residual, lo: float, hi: float, guess: float, scale: float | None,
@@ -288,7 +309,7 @@ def gap_flow(gap: GapGeometry, dp: float, couette_m3_s: float, conductance_m3_s_
         drop, slope, _ = gap_drop(gap, q, rho, mu)
         return drop - dp, slope
 
-    if gap.friction_correction is not None:
+    if isinstance(gap, CalibratedGap):
         conductance_m3_s_Pa /= math.exp(gap.friction_correction.bounds()[0])
 
     lo = min(0.0, couette_m3_s) + conductance_m3_s_Pa * min(dp, 0.0)

@@ -6,10 +6,11 @@ import pytest
 
 import lumped
 from lumped.calibration import Calibration
-from lumped.discharge import PassageTable, friction_correction, hole_correction
+from lumped.discharge import (PassageTable, corrected_gap_parts, corrected_hole_drop,
+                              corrected_hole_flow, friction_correction, hole_correction)
 from lumped.errors import ParameterError
-from lumped.passages import (annulus_friction_drop_kernel, law_discharge_coefficient,
-                             orifice_flow_rate_kernel, orifice_pressure_drop_kernel)
+from lumped.passages import (annulus_pressure_drop_parts_kernel, law_discharge_coefficient,
+                             orifice_pressure_drop_kernel)
 
 RHO, MU = 890.0, 0.031
 D, L = 4.4e-3, 0.04
@@ -31,7 +32,7 @@ def test_the_laws_own_values_give_the_law_back():
     for re in (0.01, 0.5, 3.0, 17.0, 250.0, 2e3, 5e3, 2e4, 1e5):
         q = flow_at(re)
         law = orifice_pressure_drop_kernel(q, D, L, RHO, MU)
-        tabled = orifice_pressure_drop_kernel(q, D, L, RHO, MU, correction)
+        tabled = corrected_hole_drop(q, D, L, RHO, MU, correction)
         assert tabled[0] == pytest.approx(law[0], rel=1e-13)
         assert tabled[1] == pytest.approx(law[1], rel=1e-12)
 
@@ -42,7 +43,7 @@ def test_a_constant_ratio_scales_the_drop_by_its_inverse_square_everywhere():
                                           for r in TABLE_RE), RATIO)
     for re in (0.01, 3.0, 250.0, 2e4, 1e5):
         q = flow_at(re)
-        assert orifice_pressure_drop_kernel(q, D, L, RHO, MU, correction)[0] == pytest.approx(
+        assert corrected_hole_drop(q, D, L, RHO, MU, correction)[0] == pytest.approx(
             orifice_pressure_drop_kernel(q, D, L, RHO, MU)[0] / 0.81, rel=1e-13)
 
 
@@ -53,16 +54,16 @@ def test_the_table_is_met_at_its_points_and_the_inverse_is_exact():
     correction = hole_correction(table_of(CFD_LIKE), RATIO)
     for re, cd in zip(TABLE_RE, CFD_LIKE):
         q = flow_at(re)
-        dp = orifice_pressure_drop_kernel(q, D, L, RHO, MU, correction)[0]
+        dp = corrected_hole_drop(q, D, L, RHO, MU, correction)[0]
         area = math.pi * D * D / 4.0
         assert q / (area * math.sqrt(2.0 * dp / RHO)) == pytest.approx(cd, rel=1e-12)
     for re in (0.2, 1.0, 4.0, 30.0, 777.0, 3e3, 2.9e4, 2e5):
         q = flow_at(re)
-        dp, slope = orifice_pressure_drop_kernel(q, D, L, RHO, MU, correction)
-        back, back_slope = orifice_flow_rate_kernel(dp, D, L, RHO, MU, correction)
+        dp, slope = corrected_hole_drop(q, D, L, RHO, MU, correction)
+        back, back_slope = corrected_hole_flow(dp, D, L, RHO, MU, correction)
         assert back == pytest.approx(q, rel=1e-12)
         assert back_slope * slope == pytest.approx(1.0, rel=1e-10)
-        assert orifice_flow_rate_kernel(-dp, D, L, RHO, MU, correction)[0] == pytest.approx(-q)
+        assert corrected_hole_flow(-dp, D, L, RHO, MU, correction)[0] == pytest.approx(-q)
 
 
 @pytest.mark.parametrize("re", TABLE_RE)
@@ -71,10 +72,10 @@ def test_the_slope_is_continuous_at_the_nodes_and_matches_finite_differences(re)
     q, h = flow_at(re), 1e-6 * flow_at(re)
 
     def drop(x):
-        return orifice_pressure_drop_kernel(x, D, L, RHO, MU, correction)[0]
+        return corrected_hole_drop(x, D, L, RHO, MU, correction)[0]
     left = (drop(q) - drop(q - h)) / h
     right = (drop(q + h) - drop(q)) / h
-    analytic = orifice_pressure_drop_kernel(q, D, L, RHO, MU, correction)[1]
+    analytic = corrected_hole_drop(q, D, L, RHO, MU, correction)[1]
     assert left == pytest.approx(analytic, rel=1e-4)
     assert right == pytest.approx(analytic, rel=1e-4)
 
@@ -92,10 +93,14 @@ def test_the_annulus_friction_factor_multiplies_the_friction_part():
     r_i, r_o, length, u = 0.0395, 0.04, 0.06, 0.5
     correction = friction_correction(PassageTable("annulus", (1.0, 100.0), (1.05, 1.05)))
     for q in (1e-5, 1e-3, 5e-2):
-        plain = annulus_friction_drop_kernel(q, r_i, r_o, length, RHO, MU, u)
-        tabled = annulus_friction_drop_kernel(q, r_i, r_o, length, RHO, MU, u, correction)
-        assert tabled[0] == pytest.approx(1.05 * plain[0], rel=1e-14)
-        assert tabled[1] == pytest.approx(1.05 * plain[1], rel=1e-14)
+        drop, slope, friction = annulus_pressure_drop_parts_kernel(q, r_i, r_o, length, RHO, MU, u)
+        tabled = corrected_gap_parts(q, r_i, r_o, length, RHO, MU, u, correction)
+        assert tabled[2] == pytest.approx(1.05 * friction, rel=1e-14)
+        assert tabled[0] == pytest.approx(drop + 0.05 * friction, rel=1e-14)
+        h = 1e-6 * q
+        fd = (corrected_gap_parts(q + h, r_i, r_o, length, RHO, MU, u, correction)[0]
+              - corrected_gap_parts(q - h, r_i, r_o, length, RHO, MU, u, correction)[0]) / (2 * h)
+        assert tabled[1] == pytest.approx(fd, rel=1e-5)
 
 
 def test_a_landing_with_the_laws_own_table_is_the_uncalibrated_landing():
