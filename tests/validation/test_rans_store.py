@@ -49,7 +49,11 @@ def test_a_stored_point_rerun_gives_its_stored_value():
     study = rans.load_study(STUDY)
     stored = study.coarsest_mesh_point()
     buffer = lumped.load_buffer(DATA_DIR / "buffer_physical.toml")
-    again = rans.run_point(buffer, stored.passage, stored.reynolds, stored.refine)
+    # steady only: simpleFoam stops once R has settled (as the stored run did); no
+    # time-averaged fallback, which at Re 3e4 would take ~2e5 pimpleFoam steps should the
+    # settling test read the last iterations differently
+    again = rans.run_point(buffer, stored.passage, stored.reynolds, stored.refine,
+                           steady_only_iterations=rans.STEADY_ONLY_ITERATIONS)
     assert again.cells == stored.cells
     assert again.discharge_coefficient == pytest.approx(stored.discharge_coefficient,
                                                         rel=rans.RERUN_RELATIVE_TOLERANCE)
