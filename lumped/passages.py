@@ -328,6 +328,8 @@ def annulus_reynolds(flow_rate_m3_s: float, inner_radius_m: float, outer_radius_
 #     concentric annuli", J. Fluids Eng. 103, 615: the laminar-equivalent Reynolds number.
 # Crane Technical Paper 410: loss coefficients of a square-edged entrance (0.5) and an exit (1.0).
 
+LDM_LENGTH_OVER_DIAMETER_RANGE = (2.0, 10.0)
+"""The L/d range its users quote for the correlation (an extrapolation outside it)."""
 LDM_UNIT_COEFFICIENT = 0.827          # C_du = 0.827 - 0.0085 L/d
 LDM_UNIT_SLOPE = 0.0085
 LDM_VISCOUS_COEFFICIENT = 20.0        # 20 (1 + 2.25 L/d) / Re_i

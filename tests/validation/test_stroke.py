@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from validation.checks.stroke import GATING_SOURCES, STROKE_TOLERANCE, checks
+from validation.checks.stroke import GATING_SOURCES, STROKE_TOLERANCE, checks, point_checks
 from validation.studies import stroke
 
 
@@ -39,3 +39,19 @@ def test_the_checks_gate_the_orifice_law_and_show_the_laminar_law(result):
         if point.source in GATING_SOURCES:
             assert math.isfinite(point.dp_cfd_Pa)
     assert all(c.tolerance == STROKE_TOLERANCE for c in physical)
+
+
+@pytest.mark.parametrize("length_over_diameter, gating", [(2.0, True), (5.0, True), (10.0, True),
+                                                          (1.5, False), (14.8, False)])
+def test_the_orifice_law_gates_only_inside_its_correlations_l_over_d_range(
+        length_over_diameter, gating):
+    """Lichtarowicz, Duggins & Markland (1965) is quoted for 2 <= L/d <= 10: a CFD point beyond
+    it still shows its ratio (here 1.13, a failure either way) but as a limit of the law's
+    validity, not a gating failure; inside it a 13 % miss fails the report."""
+    point = stroke.StrokePoint(1e-3, 1e-3, "spool_holes", 1e-4, 25.0, "flow2d", 1.13e5, 1.0e5,
+                               2.0e5, length_over_diameter)
+    physical = [c for c in point_checks(point) if c.name.startswith("stroke_dp_physical_")]
+    assert len(physical) == 1
+    assert not physical[0].passed
+    assert physical[0].gating is gating
+    assert ("extrapolated" in physical[0].note) is not gating

@@ -24,8 +24,9 @@ class Status(str, Enum):
 
 
 # sections whose non-gating checks state model limits (physical_fit: the 3 m/s targets the
-# orifice law cannot all meet)
-VALIDITY_SECTIONS = ("reynolds", "cfd54", "physical_fit")
+# orifice law cannot all meet; stroke: the paper's laminar law against CFD along the stroke, and
+# the orifice law where its correlation is extrapolated beyond its L/d range)
+VALIDITY_SECTIONS = ("reynolds", "cfd54", "physical_fit", "stroke")
 
 @dataclass(frozen=True)
 class Table:

@@ -73,6 +73,8 @@ class StrokePoint:
         ``transition`` (between flow2d's reach and the first RANS point), ``held`` (beyond
         the last RANS point), or ``none``.
     dp_cfd_Pa, dp_physical_Pa, dp_laminar_Pa : float
+    length_over_diameter : float
+        L/d of the hole (the orifice law's correlation is quoted for 2-10).
     """
     time_s: float
     stroke_m: float
@@ -83,6 +85,7 @@ class StrokePoint:
     dp_cfd_Pa: float
     dp_physical_Pa: float
     dp_laminar_Pa: float
+    length_over_diameter: float
 
     @property
     def ratio_physical(self) -> float:
@@ -181,7 +184,7 @@ def hole_point(buffer, passage: str, row, tables, limits) -> StrokePoint | None:
         area = n * math.pi * d * d / 4.0
         cfd = rho * q * q / (2.0 * cd * cd * area * area)
     return StrokePoint(float(row["time_s"]), float(row["stroke_m"]), passage, q, re, source, cfd,
-                       physical, laminar)
+                       physical, laminar, length / d)
 
 
 def run(buffer=None, calibration_path: str | Path = PHYSICAL_CALIBRATION,
