@@ -237,15 +237,22 @@ def consistent_event(event):
     return remembered
 
 
+CONTACT_MARGIN_M = 1e-12
+"""How far past a stop the free spool's contact events lie (m): a free segment that starts on
+the stop it has just left (zero relative speed) starts with its stop's event below zero, not
+at zero, where round-off would find a crossing at the segment's very start and the spool would
+switch modes for ever without time advancing; next_mode puts the spool back on the stop."""
+
+
 def _mode_events(plant: Plant, mode: str, evaluate):
     """Terminal events that end the current contact mode: {name: function}."""
     if mode == SpoolMode.FREE:
         def seat(t, y):
-            return y[2]
+            return y[2] + CONTACT_MARGIN_M
         seat.terminal, seat.direction = True, -1.0
 
         def top(t, y):
-            return y[2] - plant.spool_travel_m
+            return y[2] - plant.spool_travel_m - CONTACT_MARGIN_M
         top.terminal, top.direction = True, 1.0
         return {"spool_seats": seat, "spool_hits_top": top}
 

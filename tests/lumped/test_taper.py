@@ -196,3 +196,21 @@ def test_with_values_refuses_a_non_monotone_spline():
     buffer = load_buffer()
     with pytest.raises(ParameterError, match="must not widen"):
         with_spline(buffer, (0.0, 0.1, 0.2, 0.203), (0.12, 0.09, 0.1, 0.08))
+
+
+def test_a_spool_grazing_its_top_stop_lands_at_the_physical_default_tolerance():
+    """A tight-gap spline taper (one that hpbuffer optimize-taper wrote) puts the spool on its
+    top stop at 0.138 s and lifts it at zero relative speed at 0.191 s. Its free segment used to
+    start on the stop's event at zero, where round-off found a crossing at once: more than 5000
+    contact changes without time advancing. It lands now, with no bottoming out, and conserves
+    energy to the physical model's 1e-6 of the landing energy."""
+    buffer = load_buffer(PHYSICAL_BUFFER_PATH).with_values({
+        ("annulus", "taper_profile"): "spline",
+        ("annulus", "taper_knot_stroke_m"): [0.0, 0.06766666666666667, 0.13533333333333333,
+                                             0.203],
+        ("annulus", "taper_knot_diameter_m"): [0.119314806662851, 0.09111194818791486,
+                                               0.08067512642106373, 0.08051853234450226]})
+    result = simulate(buffer, v0=3.0)
+    assert {"spool_hits_top", "spool_leaves_top", "max_stroke"} <= set(result.events)
+    assert not result.bottomed_out
+    assert result.metrics.energy_residual <= 1e-6
