@@ -270,14 +270,14 @@ def test_landings_with_both_groups_never_give_nan_and_keep_their_energy(buffer, 
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, raises=TimeoutError, reason=(
-    "known defect of lumped.simulate: after the spool leaves its seat late in the stroke "
-    "(x ~ 0.19 m) LSODA stalls near x = 0.2032 m with the spool free (about 1 % of the "
-    "property test's draws: 500,000 right-hand-side calls in 20 s without passing t = 0.0993 s)"))
 def test_a_late_free_spool_landing_with_both_groups_finishes(buffer):
-    """One of the draws of the property test above that never finishes (found by sampling its
-    range): it must finish like the others, here within 10 s (the nominal landing takes 0.1 s).
-    Strict: when lumped is fixed this passes, and the xfail must go."""
+    """One of the draws of the property test above that never finished (found by sampling its
+    range; about 1 % of its draws): after the spool left its seat late in the stroke (x ~ 0.19
+    m) LSODA stalled near x = 0.2032 m with the spool free, 500,000 right-hand-side calls in
+    20 s without passing t = 0.0993 s. It was a strict xfail; since the free spool's stop
+    events lie lumped.integration.CONTACT_MARGIN_M past the stop (a free segment no longer
+    starts on its stop's event at zero) it finishes like the others, here within 10 s, with
+    energy kept."""
     result = landing_with_both_groups(buffer, 3.879229813940283, 21424.916186902505,
                                       1.630947861271347, 1.0587851162064914, limit_s=10.0)
     assert result.metrics.energy_residual < 1e-4
