@@ -38,6 +38,7 @@ import numpy as np
 from scipy.integrate import RK45
 
 from lumped import gas, passages
+from lumped.integration import CONTACT_MARGIN_M
 from lumped.plant import Plant
 
 PARAMETER_FIELDS = (
@@ -448,10 +449,10 @@ def _event_value(p, k, y, mode, net):
         return net[DRIVING] if mode == FREE else p[AREA] * y[1]
     if k == BOTTOM_OUT:
         return y[0] - p[STROKE_END]
-    if k == SEATS:
-        return y[2]
+    if k == SEATS:                 # past the stop by CONTACT_MARGIN_M, as lumped.integration's
+        return y[2] + CONTACT_MARGIN_M
     if k == HITS_TOP:
-        return y[2] - p[TRAVEL]
+        return y[2] - p[TRAVEL] - CONTACT_MARGIN_M
     return net[REACTION]
 
 
