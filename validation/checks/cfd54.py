@@ -18,9 +18,14 @@ from lumped.passages import DEVELOPED_PIPE_ENERGY_FACTOR
 from validation.calibration.inertance import InertialLumped
 from validation.checks.record import Check, make_check
 from validation.studies.cfd54 import Cfd54Result
+from validation.studies.cfd54_physical import PhysicalCfd54Result
 
 AGREEMENT_TOLERANCE = 0.01
 PAPER_TOLERANCE = 0.03
+HYDROSTATIC_TOLERANCE = 0.03
+"""The physical buffer's p_lower at maximum compression against its hydrostatic value: what
+the returning spool's flow adds through P_n -> P_1 (about 1 % at 3 m/s) is not hydrostatic, and
+the quasi-steady model has no oil deceleration (a few tenths of a per cent)."""
 PAPER_SOURCE = "paper Sec. 4, Fig. 10 (Fluent, t = 0.135 s) and Sec. 6 (2): about 54 MPa"
 
 
@@ -127,3 +132,39 @@ def _quasi_steady_transient_checks(r: Cfd54Result, inertia_Pa: float) -> tuple:
 def factors_text(i: InertialLumped) -> str:
     """"inner_holes c = 1.2345, ..." of the inertance factors the inertial landing ran."""
     return ", ".join(f"{name} c = {c:.4f}" for name, c in i.factors)
+
+
+def physical_checks(r: PhysicalCfd54Result) -> tuple[Check, ...]:
+    """The maximum compression of a physical buffer (no laminar calibration): the CFD p_lower
+    at the lumped flows against the lumped one (gating, 1 %), the lumped p_lower against the
+    hydrostatic value, the gas pressure plus the oil's deceleration (gating,
+    HYDROSTATIC_TOLERANCE), and against the paper's Fluent peak (non-gating: the paper's number
+    belongs to its laminar model's landing)."""
+    drops = "; ".join(f"{g.group} lumped {g.lumped_dp_Pa / 1e3:.4g} kPa, CFD "
+                      f"{g.cfd_dp_Pa / 1e3:.4g} kPa"
+                      + (f" ({g.passage} Re = {g.point.reynolds:.3g}, {g.point.source})"
+                         if g.point is not None else " (no flow)") for g in r.groups)
+    return (
+        make_check("cfd54.max_compression_cfd_vs_lumped", "CFD p_lower at the physical "
+                   "landing's maximum compression (P1 + each group's CFD dP at the lumped flows) "
+                   "vs the lumped p_lower", r.cfd_p_lower_Pa, r.lumped_p_lower_Pa,
+                   "physical lumped model (validation.studies.cfd54_physical)",
+                   AGREEMENT_TOLERANCE, unit="Pa",
+                   note=f"t = {r.time_s:.5f} s, P1 = {r.p_gas_Pa / 1e6:.4f} MPa; {drops}; CFD "
+                        f"points above flow2d's laminar reach from {r.cfd_table_file}"),
+        make_check("cfd54.max_compression_hydrostatic", "lumped p_lower at the physical "
+                   "landing's maximum compression vs the hydrostatic value",
+                   r.lumped_p_lower_Pa, r.hydrostatic_p_lower_Pa, "hydrostatics at zero stroke "
+                   "speed: gas pressure P1 plus the oil's deceleration rho L/A dQ/dt of both "
+                   "groups (plug flow)", HYDROSTATIC_TOLERANCE, unit="Pa",
+                   note=f"P1 {r.p_gas_Pa / 1e6:.4f} MPa, deceleration "
+                        f"{(r.inertial_dp_upstream_Pa + r.inertial_dp_downstream_Pa) / 1e6:+.4f}"
+                        f" MPa (not in the quasi-steady physical model); the spool still moves "
+                        f"at {r.spool_velocity_m_s:+.4f} m/s and drives flow through P_n -> P_1: "
+                        f"{drops}"),
+        make_check("cfd54.max_compression_vs_paper", "lumped p_lower at the physical landing's "
+                   "maximum compression vs the paper's Fluent peak", r.lumped_p_lower_Pa,
+                   r.paper_Pa, PAPER_SOURCE, PAPER_TOLERANCE, unit="Pa", gating=False,
+                   note="non-gating: the paper's 54 MPa is the maximum compression of its "
+                        "laminar model's landing (stroke 0.203 m), not of this buffer's"),
+    )

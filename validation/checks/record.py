@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import math
+import dataclasses
 from dataclasses import asdict, dataclass
 
 
@@ -57,3 +58,10 @@ def make_check(name: str, quantity: str, value: float, reference: float, referen
     value, reference = float(value), float(reference)
     return Check(name, quantity, value, reference, reference_source, float(tolerance),
                  judge(value, reference, tolerance, kind), unit, kind, note, gating)
+
+
+def not_gating(check: Check, reason: str) -> Check:
+    """``check`` shown but not gating, ``reason`` put before its note (a check whose reference
+    does not apply to the model under test, e.g. the paper's laminar model for a physical one)."""
+    note = f"{reason}; {check.note}" if check.note else reason
+    return dataclasses.replace(check, gating=False, note=note)

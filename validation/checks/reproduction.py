@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from lumped.metrics import efficiency_bound
 
-from validation.checks.record import Check, make_check
+from validation.checks.record import Check, make_check, not_gating
 from validation.studies.reproduction import ReproductionResult
 
 # (metric, relative tolerance or absolute for overload) of the 3 m/s variable landing
@@ -26,6 +26,14 @@ TOLERANCES_3MS = (
 )
 SOURCE = "paper"
 CONSISTENCY_PREFIX = "paper_consistency."
+PAPER_MODEL_PREFIXES = ("paper_3ms_", "paper_5ms_", "fixed_")
+"""Checks whose reference is the paper's laminar model: its reported landings, and its Table 2 /
+Sec. 5 finding that the fixed damper's peak force is the higher."""
+PHYSICAL_MODEL_REASON = (
+    "non-gating for a physical-model file: the reference is the paper's laminar model of rigid "
+    "oil (its landings; for fixed_*: its Table 2 / Sec. 5 ordering, which the orifice law's "
+    "force peak at touchdown, where both dampers have the d_7 bore, need not keep); the "
+    "physical model against the paper's 3 m/s numbers is section physical_fit's")
 
 
 def checks(result: ReproductionResult) -> tuple[Check, ...]:
@@ -40,8 +48,14 @@ def checks(result: ReproductionResult) -> tuple[Check, ...]:
 
 
 def paper_checks(result: ReproductionResult) -> tuple[Check, ...]:
-    """The model against the paper (the paper's checks of itself left out)."""
-    return tuple(c for c in checks(result) if not c.name.startswith(CONSISTENCY_PREFIX))
+    """The model against the paper (the paper's checks of itself left out); for a buffer of
+    the physical model those whose reference is the paper's laminar model do not gate
+    (:data:`PAPER_MODEL_PREFIXES`), the energy bound still does."""
+    out = tuple(c for c in checks(result) if not c.name.startswith(CONSISTENCY_PREFIX))
+    if not result.landings.variable_3ms.plant.is_physical:
+        return out
+    return tuple(not_gating(c, PHYSICAL_MODEL_REASON) if c.name.startswith(PAPER_MODEL_PREFIXES)
+                 else c for c in out)
 
 
 def consistency_checks(result: ReproductionResult) -> tuple[Check, ...]:

@@ -25,9 +25,8 @@ def passage_states(buffer, landing) -> tuple[dict[str, InstantState], NetworkSta
     lumped network there (a lumped.network.NetworkState)."""
     event = landing.events["max_stroke"]
     net = network_at(landing, "max_stroke")
-    q_in = net.q_displaced_m3_s
-    q3 = damping_hole_flow_m3_s(landing.plant, q_in)
-    flows = {"inner_holes": q3, "flow_hole": q_in - q3, "spool_holes": net.q_spool_holes_m3_s,
+    q3, q21 = _damping_group_flows(landing.plant, net)
+    flows = {"inner_holes": q3, "flow_hole": q21, "spool_holes": net.q_spool_holes_m3_s,
              "annulus": net.q_annulus_m3_s, "one_way_valve": net.q_one_way_valve_m3_s}
     rates = {name: rate_at(landing.history, f"q_{name}_m3_s", event.time_s) for name in flows}
     mu, rho = buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3
@@ -41,6 +40,17 @@ def passage_states(buffer, landing) -> tuple[dict[str, InstantState], NetworkSta
         states[name] = InstantState(event.time_s, g, float(q), rates[name], up, down,
                                     g.reynolds(q, mu, rho))
     return states, net
+
+
+def _damping_group_flows(plant, net: NetworkState) -> tuple[float, float]:
+    """(damping holes, flow hole) flows, m^3/s: the displaced flow split by the laminar
+    conductances in the paper's model; the network's own in the physical model (compressible
+    oil: the lower chamber's outflow is not the displaced flow)."""
+    if plant.is_physical:
+        return net.q_inner_holes_m3_s, net.q_flow_hole_m3_s
+    q_in = net.q_displaced_m3_s
+    q3 = damping_hole_flow_m3_s(plant, q_in)
+    return q3, q_in - q3
 
 
 def group_dp(results: dict[str, InstantResult], names, driving_m3_s: float) -> float:

@@ -14,6 +14,7 @@ stderr.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import sys
 import time
@@ -48,6 +49,7 @@ from validation.report.sections import (assumptions, buffer, cfd54, consistency,
                                         reproduction, reynolds, solver, stroke)
 from validation.resolution import Resolution
 from validation.studies import cfd54 as cfd54_study
+from validation.studies import cfd54_physical as cfd54_physical_study
 from validation.studies import consistency as consistency_study
 from validation.studies import ladder as ladder_study
 from validation.studies import passages as passages_study
@@ -60,6 +62,10 @@ from validation.studies import stroke as stroke_study
 
 NO_CALIBRATION_LABEL = ("none given: the landings are Hagen-Poiseuille; section cfd54 uses "
                         "data/calibration.toml")
+NO_PHYSICAL_CALIBRATION_LABEL = (
+    "none given: the landings and section cfd54 use the data file's own laws (the orifice law's "
+    "C_d(Re, L/d), the annulus over all Re); the paper's laminar calibration does not apply to "
+    "the physical model")
 SUMMARY_KEYS = ("name", "quantity", "value", "reference", "reference_source", "tolerance", "passed")
 
 
@@ -85,12 +91,16 @@ class Stage:
         ``checks(result) -> tuple of Check``: a pure function of the study's result.
     needs : tuple of str
         Keys of earlier stages whose results the study takes.
+    own_files : str
+        Which data files the study runs on whatever ``--params`` is ("": ctx.buffer); said in
+        the section of a report of another file.
     """
     key: str
     section: Callable[[ReportContext, MappingProxyType], Section]
     study: Callable[..., object] | None = None
     checks: Callable[[object], tuple[Check, ...]] = no_checks
     needs: tuple[str, ...] = ()
+    own_files: str = ""
 
 
 def _reproduction(ctx: ReportContext):
@@ -112,17 +122,34 @@ def _passages(ctx: ReportContext):
 
 
 def _cfd54(ctx: ReportContext):
+    """The paper model's 54 MPa study (its laminar calibration, default data/calibration.toml);
+    for a physical buffer its own 3 m/s landing at maximum compression (ctx.calibration, a
+    physical one or none; never the laminar factors)."""
+    if ctx.physical:
+        return cfd54_physical_study.run(ctx.buffer, ctx.landings.variable_3ms,
+                                        physical_calibration_label(ctx.calibration_path))
     return cfd54_study.run(ctx.buffer, ctx.calibration_path or None, ctx.resolution)
 
 
+def physical_calibration_label(calibration_path: str) -> str:
+    """What the physical buffer's landings ran with (the options' and section cfd54's label)."""
+    if not calibration_path:
+        return NO_PHYSICAL_CALIBRATION_LABEL
+    return (f"{calibration_path} (the physical model's [discharge.<passage>] tables: C_d and the "
+            "annulus' friction against Re, lumped.discharge)")
+
+
 def _cfd54_checks(result) -> tuple[Check, ...]:
+    if isinstance(result, cfd54_physical_study.PhysicalCfd54Result):
+        return cfd54_checks.physical_checks(result)
     return (cfd54_checks.checks(result) + valve_checks.checks(result)
             + calibration_checks.checks(result.calibration_rows))
 
 
 def _stroke(ctx: ReportContext):
-    """ΔP along the physical model's 3 m/s compression (its own data file, not ctx.buffer)."""
-    return stroke_study.run()
+    """ΔP along the physical model's 3 m/s compression: of ctx.buffer when it is a physical one
+    (uncalibrated, as the study takes it), else of data/buffer_physical.toml."""
+    return stroke_study.run(ctx.buffer) if ctx.physical else stroke_study.run()
 
 
 def _reynolds(ctx: ReportContext):
@@ -158,6 +185,9 @@ def _regression(ctx: ReportContext, passages_result):
                                     passages_on_stored_meshes)
 
 
+LADDER_FILES = ("the project's two data files, data/buffer.toml (the paper's model) and "
+                "data/buffer_physical.toml (every physical option), and the rungs between them")
+
 STAGES = (
     Stage("buffer", buffer.section),
     Stage("reproduction", reproduction.section, _reproduction, reproduction_checks.paper_checks),
@@ -168,11 +198,12 @@ STAGES = (
     Stage("cfd54", cfd54.section, _cfd54, _cfd54_checks),
     Stage("stroke", stroke.section, _stroke, stroke_checks.checks),
     Stage("reynolds", reynolds.section, _reynolds, reynolds_checks.checks),
-    Stage("ladder", ladder.section, _ladder, physical_checks.ladder_checks),
+    Stage("ladder", ladder.section, _ladder, physical_checks.ladder_checks,
+          own_files=LADDER_FILES),
     Stage("physical_fit", physical_fit.section, _physical_fit,
-          physical_checks.physical_fit_checks, ("ladder",)),
+          physical_checks.physical_fit_checks, ("ladder",), LADDER_FILES),
     Stage("predictions", predictions.section, _predictions, physical_checks.predictions_checks,
-          ("ladder",)),
+          ("ladder",), LADDER_FILES),
     Stage("regression", regression.section, _regression, regression_checks.checks,
           ("passages",)),
     Stage("assumptions", assumptions.section),
@@ -182,6 +213,16 @@ LAYOUT = "layout"  # the timing key of laying out every section (tables, figures
 
 def _progress(i: int, total: int, key: str, seconds: float, stream) -> None:
     print(f"[{i:2d}/{total}] {key:<13s} {seconds:6.1f} s", file=stream, flush=True)
+
+
+def scoped(stage: Stage, section: Section, buffer_) -> Section:
+    """The section, with a sentence naming the files its study runs on when the report's
+    parameter file is not the project's default (whose section says so itself)."""
+    if not stage.own_files or Path(buffer_.path).resolve() == lumped.DEFAULT_BUFFER_PATH.resolve():
+        return section
+    text = (f"This section's study runs on {stage.own_files}, whatever --params is: it does not "
+            f"study {Path(buffer_.path).name}.")
+    return dataclasses.replace(section, paragraphs=(text,) + section.paragraphs)
 
 
 def build_report(figure_dir: Path, quick: bool = False, params: str | Path | None = None,
@@ -219,14 +260,22 @@ def build_report(figure_dir: Path, quick: bool = False, params: str | Path | Non
     t0 = time.perf_counter()
     outcomes = MappingProxyType({s.key: Outcome(results[s.key], tuple(s.checks(results[s.key])))
                                  for s in STAGES})
-    sections = tuple(stage.section(ctx, outcomes) for stage in STAGES)
+    sections = tuple(scoped(stage, stage.section(ctx, outcomes), buffer_)
+                     for stage in STAGES)
     timings.append(StageTiming(LAYOUT, time.perf_counter() - t0))
     _progress(total, total, LAYOUT, timings[-1].seconds, stream)
     options = {"quick": quick, "resolution": ctx.resolution.name, "params": buffer_.path,
                "params_sha256": file_sha256(buffer_.path),
-               "calibration": str(calibration) if calibration else NO_CALIBRATION_LABEL,
+               "calibration": calibration_label(ctx),
                "project_version": project_version()}
     return Report(sections, options, tuple(timings))
+
+
+def calibration_label(ctx: ReportContext) -> str:
+    """The options' calibration entry: the file given, or what the landings ran without one."""
+    if ctx.physical:
+        return physical_calibration_label(ctx.calibration_path)
+    return ctx.calibration_path or NO_CALIBRATION_LABEL
 
 
 def summary(report: Report) -> dict:

@@ -35,3 +35,9 @@ class ReportContext:
     calibration: Calibration | None = None
     calibration_path: str = ""
     landings: Landings | None = None
+
+    @property
+    def physical(self) -> bool:
+        """Whether the buffer is of the physical model (any of its options on): its stages
+        take none of the paper's laminar calibration."""
+        return not self.buffer.is_paper_model

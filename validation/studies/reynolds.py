@@ -32,9 +32,12 @@ class LandingReynolds:
 
 @dataclass(frozen=True, eq=False)
 class ReynoldsResult:
-    """The landings studied and the laminar limit they are held against."""
+    """The landings studied and the laminar limit they are held against; ``laminar_law``:
+    whether the model's passages follow Hagen-Poiseuille (the paper's eq. 7), whose validity the
+    limit bounds (False: the physical model's orifice law, valid over all Re)."""
     landings: tuple[LandingReynolds, ...]
     limit: float
+    laminar_law: bool = True
 
     @property
     def rows(self) -> tuple[dict, ...]:
@@ -82,11 +85,12 @@ def reynolds_validity_rows(name: str, frame: pd.DataFrame, limit: float,
 def run(landings, shown: tuple[str, ...] | None = None,
         limit: float = LAMINAR_LIMIT_HOLE) -> ReynoldsResult:
     """Each landing's compression (only those named in ``shown``; None: all) against ``limit``."""
-    out = []
+    out, laminar = [], True
     for name, result in landings.items():
+        laminar = laminar and result.plant.orifice is None
         if shown is not None and name not in shown:
             continue
         frame = reynolds_frame(compression_part(result.history, result.metrics.t_stroke_max_s))
         out.append(LandingReynolds(name, frame, tuple(reynolds_validity_rows(
             name, frame, limit, bool(result.metrics.bottomed_out)))))
-    return ReynoldsResult(tuple(out), float(limit))
+    return ReynoldsResult(tuple(out), float(limit), laminar)

@@ -11,6 +11,7 @@ from validation.coupling.hole_transient import TRANSIENT_START_REYNOLDS
 from validation.report.model import Figure, Section, Table
 from validation.report.plots.cfd54 import fig10_pressure, transient_plot
 from validation.report.plots.valve import valve_history_figure, valve_pressure_figure
+from validation.report.sections import cfd54_physical
 from validation.report.sections.valve import valve_frame, valve_paragraph
 from validation.studies.cfd54 import Cfd54Result
 
@@ -18,9 +19,12 @@ TITLE = "The 54 MPa check, its pressure field and the passage calibration"
 
 
 def section(ctx, outcomes) -> Section:
-    """The checks of the 54 MPa study with its tables, figures and text."""
+    """The checks of the 54 MPa study with its tables, figures and text (a physical buffer's:
+    :mod:`validation.report.sections.cfd54_physical`)."""
     own = outcomes["cfd54"]
     r = own.result
+    if not isinstance(r, Cfd54Result):
+        return cfd54_physical.section(ctx, own)
     figures = (Figure("fig10_pressure",
                       fig10_pressure(r.passage_fields, r.time_s,
                                      ctx.figure_dir / "fig10_pressure.png"),
