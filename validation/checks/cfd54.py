@@ -16,7 +16,7 @@ from __future__ import annotations
 from lumped.passages import DEVELOPED_PIPE_ENERGY_FACTOR
 
 from validation.calibration.inertance import InertialLumped
-from validation.checks.record import Check, make_check
+from validation.checks.record import Check, make_check, not_gating
 from validation.studies.cfd54 import Cfd54Result
 from validation.studies.cfd54_physical import PhysicalCfd54Result
 
@@ -162,9 +162,10 @@ def physical_checks(r: PhysicalCfd54Result) -> tuple[Check, ...]:
                         f" MPa (not in the quasi-steady physical model); the spool still moves "
                         f"at {r.spool_velocity_m_s:+.4f} m/s and drives flow through P_n -> P_1: "
                         f"{drops}"),
-        make_check("cfd54.max_compression_vs_paper", "lumped p_lower at the physical landing's "
-                   "maximum compression vs the paper's Fluent peak", r.lumped_p_lower_Pa,
-                   r.paper_Pa, PAPER_SOURCE, PAPER_TOLERANCE, unit="Pa", gating=False,
-                   note="non-gating: the paper's 54 MPa is the maximum compression of its "
-                        "laminar model's landing (stroke 0.203 m), not of this buffer's"),
+        not_gating(make_check("cfd54.max_compression_vs_paper", "lumped p_lower at the "
+                              "physical landing's maximum compression vs the paper's Fluent peak",
+                              r.lumped_p_lower_Pa, r.paper_Pa, PAPER_SOURCE, PAPER_TOLERANCE,
+                              unit="Pa"),
+                   "the paper's 54 MPa is the maximum compression of its laminar model's "
+                   "landing (stroke 0.203 m), not of this buffer's"),
     )

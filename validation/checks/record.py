@@ -60,8 +60,19 @@ def make_check(name: str, quantity: str, value: float, reference: float, referen
                  judge(value, reference, tolerance, kind), unit, kind, note, gating)
 
 
+OTHER_MODEL_NOTE = "not this model's reference, non-gating: "
+"""How the note of a check made non-gating by :func:`not_gating` begins (the report counts
+these apart from the paper's contradictions and the model's validity limits)."""
+
+
 def not_gating(check: Check, reason: str) -> Check:
-    """``check`` shown but not gating, ``reason`` put before its note (a check whose reference
-    does not apply to the model under test, e.g. the paper's laminar model for a physical one)."""
-    note = f"{reason}; {check.note}" if check.note else reason
+    """``check`` shown but not gating, its note begun by OTHER_MODEL_NOTE and ``reason``: a
+    check whose reference does not apply to the model under test (the paper's laminar model
+    for a physical one)."""
+    note = OTHER_MODEL_NOTE + (f"{reason}; {check.note}" if check.note else reason)
     return dataclasses.replace(check, gating=False, note=note)
+
+
+def for_other_model(check: Check) -> bool:
+    """Whether ``check`` was made non-gating by :func:`not_gating`."""
+    return check.note.startswith(OTHER_MODEL_NOTE)

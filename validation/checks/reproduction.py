@@ -30,7 +30,7 @@ PAPER_MODEL_PREFIXES = ("paper_3ms_", "paper_5ms_", "fixed_")
 """Checks whose reference is the paper's laminar model: its reported landings, and its Table 2 /
 Sec. 5 finding that the fixed damper's peak force is the higher."""
 PHYSICAL_MODEL_REASON = (
-    "non-gating for a physical-model file: the reference is the paper's laminar model of rigid "
+    "this is a physical-model file and the reference is the paper's laminar model of rigid "
     "oil (its landings; for fixed_*: its Table 2 / Sec. 5 ordering, which the orifice law's "
     "force peak at touchdown, where both dampers have the d_7 bore, need not keep); the "
     "physical model against the paper's 3 m/s numbers is section physical_fit's")

@@ -7,7 +7,7 @@ from validation.studies.reynolds import ReynoldsResult
 CFD_CHECK_LANDING = "variable_3ms"  # the landing of the paper's Sec. 4 Fluent check
 REYNOLDS_SOURCE = ("laminar limit of a long round passage, Re < 2000 (docs/references.md; measured "
                    "struts run at 1e4-1e5, Walls, NACA TN 3426)")
-ORIFICE_LAW_REASON = ("non-gating for a model whose passages follow the orifice law: the laminar "
+ORIFICE_LAW_REASON = ("this model's passages follow the orifice law: the laminar "
                       "limit bounds the paper's Hagen-Poiseuille law (eq. 7), not the orifice "
                       "law with C_d(Re, L/d), which holds over all Re; the physical buffer's "
                       "maximum compression is checked against the CFD in section cfd54")
@@ -19,7 +19,7 @@ def checks(result: ReynoldsResult) -> tuple[Check, ...]:
     out = tuple(c for row in result.rows for c in reynolds_checks(row))
     if result.laminar_law:
         return out
-    return tuple(not_gating(c, ORIFICE_LAW_REASON) if c.gating else c for c in out)
+    return tuple(not_gating(c, ORIFICE_LAW_REASON) for c in out)
 
 
 def reynolds_checks(row: dict) -> list[Check]:

@@ -150,6 +150,10 @@ def first_screen(report: Report, figure_src: dict) -> str:
         parts.append(folded_findings(
             "validity-limits", "limits of the lumped model's validity: laminar range, "
             "quasi-steady flow (non-gating, not code defects)", report.validity_limits))
+    if report.other_model:
+        parts.append(folded_findings(
+            "other-model", "comparisons whose reference is the paper's laminar model, not this "
+            "buffer's (non-gating)", report.other_model))
     incomplete = [s for s in report.sections if s.missing]
     if incomplete:
         parts.append('<h2>Not yet available</h2><ul id="incomplete">' + "".join(

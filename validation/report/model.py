@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from validation.checks.record import Check
+from validation.checks.record import Check, for_other_model
 
 
 class Status(str, Enum):
@@ -122,17 +122,29 @@ class Report:
     @property
     def contradictions(self) -> tuple[tuple[Section, Check], ...]:
         """Findings about the paper: its reported numbers that its own data contradict."""
-        return tuple((s, c) for s, c in self.findings if s.key not in VALIDITY_SECTIONS)
+        return tuple((s, c) for s, c in self.findings
+                     if s.key not in VALIDITY_SECTIONS and not for_other_model(c))
 
     @property
     def validity_limits(self) -> tuple[tuple[Section, Check], ...]:
         """Findings about the model's range: where the laminar, quasi-steady law does not hold."""
-        return tuple((s, c) for s, c in self.findings if s.key in VALIDITY_SECTIONS)
+        return tuple((s, c) for s, c in self.findings
+                     if s.key in VALIDITY_SECTIONS and not for_other_model(c))
+
+    @property
+    def other_model(self) -> tuple[tuple[Section, Check], ...]:
+        """Findings against another model's reference (the paper's laminar model, for a
+        physical buffer; :func:`validation.checks.record.not_gating`)."""
+        return tuple((s, c) for s, c in self.findings if for_other_model(c))
 
     def findings_phrase(self) -> str:
-        """'N reported numbers contradicted by the paper itself, M limits of the model'."""
+        """'N reported numbers contradicted by the paper itself, M limits of the model' (and,
+        when there are any, 'K against the paper's laminar model, not this one')."""
+        other = (f", {len(self.other_model)} against the paper's laminar model, not this one"
+                 if self.other_model else "")
         return (f"{len(self.contradictions)} reported numbers contradicted by the paper itself, "
-                f"{len(self.validity_limits)} limits of the lumped model's validity (non-gating)")
+                f"{len(self.validity_limits)} limits of the lumped model's validity{other} "
+                "(non-gating)")
 
     @property
     def passed(self) -> bool:

@@ -41,4 +41,9 @@ def section(ctx, outcomes) -> Section:
              "Table 2 compares the variable damper with the two fixed ones.",)
     if ctx.calibration is not None:
         paras += (f"The landings use the calibration {ctx.calibration_path}.",)
+    if ctx.physical:
+        paras += ("This buffer is of the physical model: the paper's numbers are its laminar "
+                  "model's landings, so they are shown without gating here (the physical "
+                  "model's refit to them is section physical_fit's); the energy bound still "
+                  "gates.",)
     return Section("reproduction", "Paper reproduction", own.checks, (table,), figures, paras)

@@ -28,6 +28,11 @@ def section(ctx, outcomes) -> Section:
              "above the limit is outside the model's validity for that part of the stroke "
              "(non-gating findings); at the maximum stroke, where the paper's 54 MPa check sits, "
              "every passage must be laminar (gating checks)."]
+    if not result.laminar_law:
+        paras.append("This buffer's passages follow the orifice law, which holds over all Re: "
+                     "the laminar limit is the paper's law's, not this model's, so none of these "
+                     "checks gates here (the maximum compression is checked against the CFD in "
+                     "section cfd54).")
     paras += [validity_sentence(validity[validity["landing"] == name])
               for name in validity["landing"].unique()]
     return Section("reynolds", TITLE, own.checks,
