@@ -2,7 +2,7 @@
 within [d_6, d_7] by construction and holds the linear taper exactly; the search is
 reproducible with a seed (in one process or a pool) and never ends worse than the linear taper,
 each scored again independently; the written parameter file is what ``simulate --params``
-reads; bad specs are refused naming the entry and the file."""
+reads, and a physical one goes through the report's cfd54 stage; bad specs are refused naming the entry and the file."""
 import json
 from pathlib import Path
 
@@ -15,6 +15,10 @@ from lumped import ParameterError, load_buffer, simulate
 from lumped.datafile import DATA_DIR, PHYSICAL_BUFFER_PATH
 from validation.cli import main
 from validation.handlers.optimize_taper import population_mapper
+from validation.report.build import STAGES
+from validation.report.context import ReportContext
+from validation.resolution import Resolution
+from validation.studies.reproduction import Landings
 from validation.studies.taper_design import (INFEASIBLE_SCORE_G, diameters_from_fractions,
                                              envelope_cases, evaluate_envelope,
                                              knot_strokes_m, linear_fractions, load_spec,
@@ -153,7 +157,17 @@ def test_the_physical_model_runs_on_a_tiny_envelope(tmp_path):
     summary = pd.read_csv(out / "summary.csv").set_index("taper")
     assert code == (0 if summary.loc["optimised", "feasible"] else 1)
     assert summary.loc["optimised", "score"] <= summary.loc["linear", "score"]
-    assert not load_buffer(out / "taper.toml").is_paper_model
+    optimised = load_buffer(out / "taper.toml")
+    assert not optimised.is_paper_model
+    # the report's cfd54 stage, which refused a physical file (the paper's laminar factors),
+    # checks the written taper's own maximum compression
+    ctx = ReportContext(optimised, Resolution.quick(), tmp_path,
+                        landings=Landings(simulate(optimised), None, None, None))
+    stage = next(s for s in STAGES if s.key == "cfd54")
+    checks = {c.name: c for c in stage.checks(stage.study(ctx))}
+    assert checks["cfd54.max_compression_hydrostatic"].passed
+    assert checks["cfd54.max_compression_cfd_vs_lumped"].passed
+    assert not any(name.startswith("calibration_") for name in checks)
 
 
 def test_the_default_spec_loads():

@@ -14,5 +14,9 @@ def register(subparsers) -> None:
                         help="output folder, replaced only when the run succeeds (default: report)")
     parser.add_argument("--quick", action="store_true",
                         help="coarse meshes and fewer landings per section (under a minute)")
-    parser.add_argument("--params", metavar="FILE", help="buffer data file (default data/buffer.toml)")
-    parser.add_argument("--calibration", metavar="FILE", help="resistance calibration file (TOML)")
+    parser.add_argument("--params", metavar="FILE", help="buffer data file of either model "
+                        "(default data/buffer.toml)")
+    parser.add_argument("--calibration", metavar="FILE", help="resistance calibration file "
+                        "(TOML): the laminar kind for the paper model (section cfd54's default "
+                        "data/calibration.toml), the physical kind for a physical file (default "
+                        "none)")

@@ -1,0 +1,139 @@
+"""``hpbuffer report --params`` of a physical-model file: section cfd54 checks the buffer's own
+maximum compression against the hydrostatic value and the CFD, never with the paper's laminar
+factors; the checks whose reference is the paper's laminar model do not gate; every stage runs.
+
+The stage functions are run on one 3 m/s landing (seconds); the whole quick report is slow."""
+import json
+import math
+
+import numpy as np
+import pytest
+from CoolProp.CoolProp import PropsSI
+
+import lumped
+from lumped import ParameterError
+from lumped.datafile import DEFAULT_CALIBRATION_PATH, PHYSICAL_BUFFER_PATH
+from lumped.passages import parallel_inertance, passage_inertance_kernel
+
+from flow2d.cases.buffer import passage_geometry
+from validation.checks.record import for_other_model
+from validation.report.build import STAGES, build_report, run_report
+from validation.report.context import ReportContext
+from validation.resolution import Resolution
+from validation.studies.cfd54_physical import PhysicalCfd54Result
+from validation.studies.reproduction import Landings
+
+CFD54 = next(s for s in STAGES if s.key == "cfd54")
+
+
+def physical_cfd54(buffer, tmp_path, calibration=None, calibration_path=""):
+    """The report's cfd54 stage (study and checks) on ``buffer``'s 3 m/s landing."""
+    landing = lumped.simulate(buffer, **({"calibration": calibration} if calibration else {}))
+    ctx = ReportContext(buffer, Resolution.quick(), tmp_path, calibration, calibration_path,
+                        Landings(landing, None, None, None))
+    result = CFD54.study(ctx)
+    return landing, result, {c.name: c for c in CFD54.checks(result)}
+
+
+def hydrostatic_p_lower_Pa(buffer, landing) -> float:
+    """The gas pressure at maximum compression by CoolProp from the gas's own mass, volume and
+    temperature there, plus rho L/A dQ/dt of both groups, the rates by finite differences of
+    the history (numpy), the inertances from the passages' geometry."""
+    event = landing.events["max_stroke"]
+    state = landing.plant.read_extra(event.extra)
+    gas = buffer.gas
+    volume0 = buffer.cylinders.effective_area_m2 * gas.column_length_m
+    mass = PropsSI("D", "P", gas.initial_pressure_Pa, "T", gas.wall_temperature_K,
+                   "Nitrogen") * volume0
+    p_gas = PropsSI("P", "D", mass / state.gas_volume_m3, "T", state.gas_temperature_K,
+                    "Nitrogen")
+    h = landing.history.drop_duplicates("time_s")
+    t = h["time_s"].to_numpy()
+    rho = buffer.oil.density_kg_m3
+    decel = 0.0
+    for group in (("inner_holes", "flow_hole"), ("spool_holes", "annulus")):
+        rate = sum(np.interp(event.time_s, t, np.gradient(h[f"q_{n}_m3_s"].to_numpy(), t))
+                   for n in group)
+        geometries = [passage_geometry(buffer, n) if n != "annulus" else passage_geometry(
+            buffer, n, float(np.interp(event.time_s, t, h["annulus_bore_diameter_m"])),
+            float(np.interp(event.time_s, t, h["annulus_length_m"])), event.spool_velocity_m_s)
+            for n in group]
+        decel += rate * parallel_inertance(*(passage_inertance_kernel(
+            g.flow_area_m2, g.length_m, rho, g.count) for g in geometries))
+    return p_gas + decel, p_gas
+
+
+def test_cfd54_of_a_physical_buffer_is_held_against_its_hydrostatic_maximum_compression(
+        tmp_path):
+    """At the physical landing's maximum compression the gating reference is the gas pressure
+    plus the oil's deceleration, recomputed here from CoolProp and the history; the CFD drops at
+    the lumped flows give the lumped p_lower within 1 %."""
+    buffer = lumped.load_buffer(PHYSICAL_BUFFER_PATH)
+    landing, result, checks = physical_cfd54(buffer, tmp_path)
+    assert isinstance(result, PhysicalCfd54Result) and not result.missing
+    hydro, p_gas = hydrostatic_p_lower_Pa(buffer, landing)
+    assert result.p_gas_Pa == pytest.approx(p_gas, rel=1e-6)
+    check = checks["cfd54.max_compression_hydrostatic"]
+    assert check.gating and check.passed
+    assert check.reference == pytest.approx(hydro, rel=2e-4)   # 2e-4 of p: 8 % of the
+    assert check.reference - p_gas == pytest.approx(hydro - p_gas, rel=0.08)  # deceleration
+    lower = landing.plant.read_extra(landing.events["max_stroke"].extra).chamber_lower_Pa
+    assert check.value == pytest.approx(lower, rel=1e-12)
+    cfd = checks["cfd54.max_compression_cfd_vs_lumped"]
+    assert cfd.gating and cfd.passed and math.isfinite(cfd.value)
+    assert cfd.value == pytest.approx(result.p_gas_Pa + sum(g.cfd_dp_Pa for g in result.groups))
+    # the spool still moves back at maximum compression: P_n -> P_1 carries flow, CFD there
+    spool = next(g for g in result.groups if g.passage == "spool_holes")
+    assert spool.point.source in ("flow2d", "openfoam") and spool.cfd_dp_Pa > 0
+    assert spool.cfd_dp_Pa == pytest.approx(spool.lumped_dp_Pa, rel=0.10)
+    paper = checks["cfd54.max_compression_vs_paper"]
+    assert not paper.gating and for_other_model(paper)
+
+
+def test_a_physical_file_takes_none_of_the_laminar_factors(tmp_path, monkeypatch):
+    """The physical buffer's cfd54 stage never reads the laminar calibration (its reader
+    fails the test if called) and lands the buffer exactly as simulate does without a
+    calibration; a laminar --calibration is refused with one error naming the file."""
+    import validation.studies.cfd54 as laminar_study
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("the paper model's calibrated 54 MPa study ran on a physical buffer")
+    monkeypatch.setattr(laminar_study, "run", refuse)
+    monkeypatch.setattr(laminar_study, "calibrated_drive", refuse)
+    buffer = lumped.load_buffer(PHYSICAL_BUFFER_PATH)
+    landing, result, checks = physical_cfd54(buffer, tmp_path)
+    assert "none given" in result.calibration_source
+    assert not any(name.startswith(("calibration_", "cfd54.valve", "cfd54.inertance"))
+                   for name in checks)
+    reference = lumped.simulate(buffer)
+    assert landing.plant.inertance_inner_kg_m4 == 0.0
+    assert result.lumped_p_lower_Pa == reference.plant.read_extra(
+        reference.events["max_stroke"].extra).chamber_lower_Pa
+    with pytest.raises(ParameterError, match="laminar model of rigid oil"):
+        build_report(tmp_path / "figures", quick=True, params=PHYSICAL_BUFFER_PATH,
+                     calibration=DEFAULT_CALIBRATION_PATH)
+
+
+@pytest.mark.slow
+def test_the_quick_report_of_the_physical_file_runs_every_stage(tmp_path):
+    """Every stage runs on data/buffer_physical.toml; the paper model's references do not gate
+    (its landings, the laminar limit), the physics checks still do, and the verdict passes."""
+    report, out = run_report(tmp_path / "report", quick=True, params=PHYSICAL_BUFFER_PATH)
+    summary = json.loads((out / "summary.json").read_text())
+    keys = [s["key"] for s in summary["sections"]]
+    assert keys == [s.key for s in STAGES]
+    assert report.passed, summary["failed"]
+    checks = {c["name"]: c for c in summary["checks"]}
+    for name in ("paper_3ms_variable.stroke_max_m", "fixed_0p12_not_below_variable.force_max_N",
+                 "reynolds_at_stroke_max_variable_3ms_inner_holes"):
+        assert not checks[name]["gating"] and checks[name]["note"].startswith(
+            "not this model's reference"), name
+    for name in ("energy_bound.model_efficiency", "cfd54.max_compression_hydrostatic",
+                 "cfd54.max_compression_cfd_vs_lumped", "passage_inner_holes.resistance",
+                 "ladder.thermal_3ms.energy_residual"):
+        assert checks[name]["gating"], name
+    assert not any(c["section"] == "cfd54" and c["name"].startswith("calibration_")
+                   for c in summary["checks"])
+    assert "laminar calibration does not apply" in summary["options"]["calibration"]
+    assert report.other_model and "against the paper's laminar model" in \
+        report.findings_phrase()
