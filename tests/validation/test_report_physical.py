@@ -35,57 +35,61 @@ def physical_cfd54(buffer, tmp_path, calibration=None, calibration_path=""):
     return landing, result, {c.name: c for c in CFD54.checks(result)}
 
 
-def hydrostatic_p_lower_Pa(buffer, landing) -> float:
-    """The gas pressure at maximum compression by CoolProp from the gas's own mass, volume and
-    temperature there, plus rho L/A dQ/dt of both groups, the rates by finite differences of
-    the history (numpy), the inertances from the passages' geometry."""
-    event = landing.events["max_stroke"]
-    state = landing.plant.read_extra(event.extra)
+def gas_pressure_Pa(buffer, landing) -> float:
+    """The gas pressure at maximum compression by CoolProp from the gas's own mass (the
+    charge at P0 and the wall temperature), volume and temperature there."""
+    state = landing.plant.read_extra(landing.events["max_stroke"].extra)
     gas = buffer.gas
     volume0 = buffer.cylinders.effective_area_m2 * gas.column_length_m
     mass = PropsSI("D", "P", gas.initial_pressure_Pa, "T", gas.wall_temperature_K,
                    "Nitrogen") * volume0
-    p_gas = PropsSI("P", "D", mass / state.gas_volume_m3, "T", state.gas_temperature_K,
-                    "Nitrogen")
+    return PropsSI("P", "D", mass / state.gas_volume_m3, "T", state.gas_temperature_K,
+                   "Nitrogen")
+
+
+def damping_group_deceleration_Pa(buffer, landing) -> float:
+    """rho L/A dQ/dt of the damping holes and flow hole in parallel at maximum compression:
+    the rates by finite differences of the history (numpy), the inertances from the holes'
+    geometry."""
+    event = landing.events["max_stroke"]
     h = landing.history.drop_duplicates("time_s")
     t = h["time_s"].to_numpy()
-    rho = buffer.oil.density_kg_m3
-    decel = 0.0
-    for group in (("inner_holes", "flow_hole"), ("spool_holes", "annulus")):
-        rate = sum(np.interp(event.time_s, t, np.gradient(h[f"q_{n}_m3_s"].to_numpy(), t))
-                   for n in group)
-        geometries = [passage_geometry(buffer, n) if n != "annulus" else passage_geometry(
-            buffer, n, float(np.interp(event.time_s, t, h["annulus_bore_diameter_m"])),
-            float(np.interp(event.time_s, t, h["annulus_length_m"])), event.spool_velocity_m_s)
-            for n in group]
-        decel += rate * parallel_inertance(*(passage_inertance_kernel(
-            g.flow_area_m2, g.length_m, rho, g.count) for g in geometries))
-    return p_gas + decel, p_gas
+    group = ("inner_holes", "flow_hole")
+    rate = sum(np.interp(event.time_s, t, np.gradient(h[f"q_{n}_m3_s"].to_numpy(), t))
+               for n in group)
+    geometries = [passage_geometry(buffer, n) for n in group]
+    return rate * parallel_inertance(*(passage_inertance_kernel(
+        g.flow_area_m2, g.length_m, buffer.oil.density_kg_m3, g.count) for g in geometries))
 
 
 def test_cfd54_of_a_physical_buffer_is_held_against_its_hydrostatic_maximum_compression(
         tmp_path):
-    """At the physical landing's maximum compression the gating reference is the gas pressure
-    plus the oil's deceleration, recomputed here from CoolProp and the history; the CFD drops at
-    the lumped flows give the lumped p_lower within 1 %."""
+    """At the physical landing's maximum compression the gating reference is P_n plus the
+    oil's deceleration in the damping holes, recomputed here from the history; the gas pressure
+    is CoolProp's at the gas's state, and P1 plus the CFD drops at the lumped flows give the
+    lumped p_lower within 1 %."""
     buffer = lumped.load_buffer(PHYSICAL_BUFFER_PATH)
     landing, result, checks = physical_cfd54(buffer, tmp_path)
     assert isinstance(result, PhysicalCfd54Result) and not result.missing
-    hydro, p_gas = hydrostatic_p_lower_Pa(buffer, landing)
-    assert result.p_gas_Pa == pytest.approx(p_gas, rel=1e-6)
+    state = landing.plant.read_extra(landing.events["max_stroke"].extra)
+    assert result.p_gas_Pa == pytest.approx(gas_pressure_Pa(buffer, landing), rel=1e-6)
+    decel = damping_group_deceleration_Pa(buffer, landing)
+    assert decel < -1e4   # the damping holes' flow stops: a deceleration of order 0.1 MPa
     check = checks["cfd54.max_compression_hydrostatic"]
     assert check.gating and check.passed
-    assert check.reference == pytest.approx(hydro, rel=2e-4)   # 2e-4 of p: 8 % of the
-    assert check.reference - p_gas == pytest.approx(hydro - p_gas, rel=0.08)  # deceleration
-    lower = landing.plant.read_extra(landing.events["max_stroke"].extra).chamber_lower_Pa
-    assert check.value == pytest.approx(lower, rel=1e-12)
+    assert check.reference - state.chamber_inner_Pa == pytest.approx(decel, rel=0.05)
+    assert check.value == pytest.approx(state.chamber_lower_Pa, rel=1e-12)
     cfd = checks["cfd54.max_compression_cfd_vs_lumped"]
     assert cfd.gating and cfd.passed and math.isfinite(cfd.value)
     assert cfd.value == pytest.approx(result.p_gas_Pa + sum(g.cfd_dp_Pa for g in result.groups))
     # the spool still moves back at maximum compression: P_n -> P_1 carries flow, CFD there
     spool = next(g for g in result.groups if g.passage == "spool_holes")
+    assert landing.events["max_stroke"].spool_velocity_m_s < 0
     assert spool.point.source in ("flow2d", "openfoam") and spool.cfd_dp_Pa > 0
     assert spool.cfd_dp_Pa == pytest.approx(spool.lumped_dp_Pa, rel=0.10)
+    assert checks["cfd54.max_compression_dp_spool_holes"].passed
+    damping = checks["cfd54.max_compression_dp_inner_holes"]
+    assert damping.gating and damping.passed   # flow2d at Re ~ 1, L/d 9.1 in range
     paper = checks["cfd54.max_compression_vs_paper"]
     assert not paper.gating and for_other_model(paper)
 

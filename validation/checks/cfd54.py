@@ -17,15 +17,13 @@ from lumped.passages import DEVELOPED_PIPE_ENERGY_FACTOR
 
 from validation.calibration.inertance import InertialLumped
 from validation.checks.record import Check, make_check, not_gating
+from validation.checks.stroke import (CFD_SOURCE, GATING_SOURCES, STROKE_TOLERANCE,
+                                      within_correlation_range)
 from validation.studies.cfd54 import Cfd54Result
 from validation.studies.cfd54_physical import PhysicalCfd54Result
 
 AGREEMENT_TOLERANCE = 0.01
 PAPER_TOLERANCE = 0.03
-HYDROSTATIC_TOLERANCE = 0.03
-"""The physical buffer's p_lower at maximum compression against its hydrostatic value: what
-the returning spool's flow adds through P_n -> P_1 (about 1 % at 3 m/s) is not hydrostatic, and
-the quasi-steady model has no oil deceleration (a few tenths of a per cent)."""
 PAPER_SOURCE = "paper Sec. 4, Fig. 10 (Fluent, t = 0.135 s) and Sec. 6 (2): about 54 MPa"
 
 
@@ -137,13 +135,10 @@ def factors_text(i: InertialLumped) -> str:
 def physical_checks(r: PhysicalCfd54Result) -> tuple[Check, ...]:
     """The maximum compression of a physical buffer (no laminar calibration): the CFD p_lower
     at the lumped flows against the lumped one (gating, 1 %), the lumped p_lower against the
-    hydrostatic value, the gas pressure plus the oil's deceleration (gating,
-    HYDROSTATIC_TOLERANCE), and against the paper's Fluent peak (non-gating: the paper's number
-    belongs to its laminar model's landing)."""
-    drops = "; ".join(f"{g.group} lumped {g.lumped_dp_Pa / 1e3:.4g} kPa, CFD "
-                      f"{g.cfd_dp_Pa / 1e3:.4g} kPa"
-                      + (f" ({g.passage} Re = {g.point.reynolds:.3g}, {g.point.source})"
-                         if g.point is not None else " (no flow)") for g in r.groups)
+    hydrostatic value across the damping group, P_n plus the oil's deceleration (gating, 1 %),
+    each group's CFD drop against the lumped one (gating as section stroke gates the orifice
+    law), and the paper's Fluent peak (not gating: its laminar model's landing)."""
+    drops = "; ".join(_drop_text(g) for g in r.groups)
     return (
         make_check("cfd54.max_compression_cfd_vs_lumped", "CFD p_lower at the physical "
                    "landing's maximum compression (P1 + each group's CFD dP at the lumped flows) "
@@ -155,13 +150,16 @@ def physical_checks(r: PhysicalCfd54Result) -> tuple[Check, ...]:
         make_check("cfd54.max_compression_hydrostatic", "lumped p_lower at the physical "
                    "landing's maximum compression vs the hydrostatic value",
                    r.lumped_p_lower_Pa, r.hydrostatic_p_lower_Pa, "hydrostatics at zero stroke "
-                   "speed: gas pressure P1 plus the oil's deceleration rho L/A dQ/dt of both "
-                   "groups (plug flow)", HYDROSTATIC_TOLERANCE, unit="Pa",
-                   note=f"P1 {r.p_gas_Pa / 1e6:.4f} MPa, deceleration "
-                        f"{(r.inertial_dp_upstream_Pa + r.inertial_dp_downstream_Pa) / 1e6:+.4f}"
-                        f" MPa (not in the quasi-steady physical model); the spool still moves "
-                        f"at {r.spool_velocity_m_s:+.4f} m/s and drives flow through P_n -> P_1: "
-                        f"{drops}"),
+                   "speed across the damping holes: P_n plus the oil's deceleration "
+                   "rho L/A dQ/dt of the P_2 -> P_n group (plug flow)", AGREEMENT_TOLERANCE,
+                   unit="Pa",
+                   note=f"P_n {r.p_inner_Pa / 1e6:.4f} MPa, deceleration "
+                        f"{r.inertial_dp_upstream_Pa / 1e6:+.4f} MPa (not in the quasi-steady "
+                        "physical model); P_n is not the gas pressure: the spool still moves at "
+                        f"{r.spool_velocity_m_s:+.4f} m/s and drives flow through P_n -> P_1 "
+                        f"({(r.p_inner_Pa - r.p_gas_Pa) / 1e6:+.4f} MPa, checked against the "
+                        "CFD by cfd54.max_compression_cfd_vs_lumped and the group checks)"),
+        *(_group_check(g) for g in r.groups if g.point is not None),
         not_gating(make_check("cfd54.max_compression_vs_paper", "lumped p_lower at the "
                               "physical landing's maximum compression vs the paper's Fluent peak",
                               r.lumped_p_lower_Pa, r.paper_Pa, PAPER_SOURCE, PAPER_TOLERANCE,
@@ -169,3 +167,28 @@ def physical_checks(r: PhysicalCfd54Result) -> tuple[Check, ...]:
                    "the paper's 54 MPa is the maximum compression of its laminar model's "
                    "landing (stroke 0.203 m), not of this buffer's"),
     )
+
+
+def _drop_text(g) -> str:
+    """"P_n -> P_1 lumped 469.7 kPa, CFD 444.8 kPa (spool_holes Re = 1.07e+03, openfoam)"."""
+    where = (f" ({g.passage} Re = {g.point.reynolds:.3g}, {g.point.source})"
+             if g.point is not None else " (no flow)")
+    return f"{g.group} lumped {g.lumped_dp_Pa / 1e3:.4g} kPa, CFD {g.cfd_dp_Pa / 1e3:.4g} kPa{where}"
+
+
+def _group_check(g) -> Check:
+    """One group's CFD drop against the lumped drop at maximum compression; gating as section
+    stroke gates the orifice law (a CFD computation, the hole inside the correlation's L/d)."""
+    point = g.point
+    in_range = within_correlation_range(point)
+    note = (f"{point.passage} carries the group's drop at its lumped flow "
+            f"{point.flow_rate_m3_s:.4g} m^3/s, Re = {point.reynolds:.4g}, L/d = "
+            f"{point.length_over_diameter:.3g}; CFD: {point.source}")
+    if not in_range:
+        note += "; L/d beyond the orifice law's correlation range: extrapolated (non-gating)"
+    return make_check(f"cfd54.max_compression_dp_{point.passage}",
+                      f"ΔP_CFD / ΔP_lumped, {g.group} at maximum compression",
+                      g.cfd_dp_Pa / g.lumped_dp_Pa, 1.0,
+                      CFD_SOURCE.get(point.source, "no CFD reaches this Re"),
+                      STROKE_TOLERANCE, note=note,
+                      gating=point.source in GATING_SOURCES and in_range)

@@ -17,9 +17,11 @@ none: the data file's own laws), and at its ``max_stroke`` event:
   The spool holes carry the P_n -> P_1 group's drop (the annulus beside them shares it; flow2d's
   steady gap solve does not reach its Re), the damping holes that of P_2 -> P_n (the flow hole
   beside them shares it);
-* the hydrostatic value is the gas pressure plus the oil's deceleration, rho L / A dQ/dt of
-  both groups (plug flow, :func:`validation.coupling.instant.group_inertial_dp`): the lower
-  chamber's pressure when no flow is left but the oil's.
+* the hydrostatic value is P_n plus the oil's deceleration in the damping group, rho L / A
+  dQ/dt (plug flow, :func:`validation.coupling.instant.group_inertial_dp`): with the body at
+  rest the damping holes carry only the compressible oil's flow. It is not the gas pressure
+  plus the deceleration, as it is in the paper model (its spool is seated at that instant):
+  here the returning spool drives flow through P_n -> P_1, a drop that the CFD checks.
 
 :func:`run` returns one :class:`PhysicalCfd54Result`; :func:`validation.checks.cfd54.physical_checks`
 judges it.
@@ -82,8 +84,10 @@ class PhysicalCfd54Result:
 
     @property
     def hydrostatic_p_lower_Pa(self) -> float:
-        """The gas pressure plus the oil's deceleration in both groups (plug flow), Pa."""
-        return self.p_gas_Pa + self.inertial_dp_upstream_Pa + self.inertial_dp_downstream_Pa
+        """P_n plus the oil's deceleration in the P_2 -> P_n group (plug flow), Pa: the lower
+        chamber when the body's flow has stopped (the P_n -> P_1 group still carries the
+        spool's, so the gas pressure is not hydrostatic with it)."""
+        return self.p_inner_Pa + self.inertial_dp_upstream_Pa
 
     @property
     def cfd_p_lower_Pa(self) -> float:

@@ -24,7 +24,8 @@ def pressures_frame(r: PhysicalCfd54Result) -> pd.DataFrame:
     """One row per lower-chamber pressure compared, MPa."""
     rows = (("lumped p_lower (physical model)", r.lumped_p_lower_Pa),
             ("CFD p_lower = P1 + dP(Pn->P1) + dP(P2->Pn) at the lumped flows", r.cfd_p_lower_Pa),
-            ("hydrostatic: P1 + oil deceleration rho L/A dQ/dt (plug)", r.hydrostatic_p_lower_Pa),
+            ("hydrostatic: P_n + oil deceleration rho L/A dQ/dt of P2->Pn (plug)",
+             r.hydrostatic_p_lower_Pa),
             ("P_n (lumped)", r.p_inner_Pa),
             ("P1 = gas (lumped)", r.p_gas_Pa),
             ("paper's Fluent peak (its laminar model's landing)", r.paper_Pa))
@@ -65,13 +66,17 @@ def paragraphs(r: PhysicalCfd54Result) -> tuple[str, ...]:
         "(flow2d up to its laminar reach, above it the stored OpenFOAM points of "
         f"{r.cfd_table_file}, as section stroke takes them; the annulus shares the spool holes' "
         "drop and the flow hole the damping holes'): gating check "
-        "cfd54.max_compression_cfd_vs_lumped. The hydrostatic value, the gas pressure plus the "
-        "oil's deceleration in both groups "
-        f"({(r.inertial_dp_upstream_Pa + r.inertial_dp_downstream_Pa) / 1e6:+.4f} MPa, plug "
-        "flow; the quasi-steady physical model carries none), is what p_lower would be with "
-        "no flow but the decelerating oil's: gating check cfd54.max_compression_hydrostatic. "
-        "The paper's 54 MPa is its laminar model's maximum compression, shown without gating "
-        "(cfd54.max_compression_vs_paper).",
+        "cfd54.max_compression_cfd_vs_lumped (1 %), and per group "
+        "cfd54.max_compression_dp_<passage> (10 %, gating as section stroke gates the orifice "
+        "law: a CFD computation, the hole inside the correlation's L/d range). With the body at "
+        "rest the lower chamber is hydrostatic with P_n: the damping holes carry only the "
+        "compressible oil's flow, and the oil decelerating in them takes "
+        f"{r.inertial_dp_upstream_Pa / 1e6:+.4f} MPa (plug flow; the quasi-steady physical "
+        "model carries none): gating check cfd54.max_compression_hydrostatic (1 %). Unlike the "
+        "paper model, whose spool is seated at that instant, P_n is not the gas pressure: the "
+        f"returning spool's flow takes {(r.p_inner_Pa - r.p_gas_Pa) / 1e6:+.4f} MPa through "
+        "P_n -> P_1. The paper's 54 MPa is its laminar model's maximum compression, shown "
+        "without gating (cfd54.max_compression_vs_paper).",
         "Not run for this model: the damping-hole transient, the one-piece valve and the "
         "laminar calibration table (R_eff / R_HP factors) of the paper model's section: they "
         "drive and fit the laminar model's inertance and factors.",
