@@ -12,6 +12,7 @@ from CoolProp.CoolProp import PropsSI
 
 import lumped
 from lumped import ParameterError
+from lumped.calibration import load_calibration
 from lumped.datafile import DEFAULT_CALIBRATION_PATH, PHYSICAL_BUFFER_PATH
 from lumped.passages import parallel_inertance, passage_inertance_kernel
 
@@ -141,3 +142,17 @@ def test_the_quick_report_of_the_physical_file_runs_every_stage(tmp_path):
     assert "laminar calibration does not apply" in summary["options"]["calibration"]
     assert report.other_model and "against the paper's laminar model" in \
         report.findings_phrase()
+
+
+def test_a_physical_calibration_drives_the_physical_cfd54_stage(tmp_path):
+    """With --calibration of the physical kind (C_d tables) the stage lands the buffer with it,
+    names it, and its maximum compression still meets the CFD and the hydrostatic value."""
+    buffer = lumped.load_buffer(PHYSICAL_BUFFER_PATH)
+    path = PHYSICAL_BUFFER_PATH.parent / "calibration_physical.toml"
+    calibration = load_calibration(path)
+    landing, result, checks = physical_cfd54(buffer, tmp_path, calibration, str(path))
+    assert str(path) in result.calibration_source
+    plain = lumped.simulate(buffer)
+    assert landing.metrics.p_lower_max_Pa != plain.metrics.p_lower_max_Pa   # the tables act
+    for name in ("cfd54.max_compression_hydrostatic", "cfd54.max_compression_cfd_vs_lumped"):
+        assert checks[name].gating and checks[name].passed, name
