@@ -88,9 +88,9 @@ def test_cfd54_of_a_physical_buffer_is_held_against_its_hydrostatic_maximum_comp
     assert landing.events["max_stroke"].spool_velocity_m_s < 0
     assert spool.point.source in ("flow2d", "openfoam") and spool.cfd_dp_Pa > 0
     assert spool.cfd_dp_Pa == pytest.approx(spool.lumped_dp_Pa, rel=0.10)
-    assert checks["cfd54.max_compression_dp_spool_holes"].passed
-    damping = checks["cfd54.max_compression_dp_inner_holes"]
-    assert damping.gating and damping.passed   # flow2d at Re ~ 1, L/d 9.1 in range
+    damping = next(g for g in result.groups if g.passage == "inner_holes")
+    assert damping.point.source == "flow2d"   # Re ~ 1: the decompressing oil's flow
+    assert damping.cfd_dp_Pa == pytest.approx(damping.lumped_dp_Pa, rel=0.01)
     paper = checks["cfd54.max_compression_vs_paper"]
     assert not paper.gating and for_other_model(paper)
 

@@ -17,8 +17,6 @@ from lumped.passages import DEVELOPED_PIPE_ENERGY_FACTOR
 
 from validation.calibration.inertance import InertialLumped
 from validation.checks.record import Check, make_check, not_gating
-from validation.checks.stroke import (CFD_SOURCE, GATING_SOURCES, STROKE_TOLERANCE,
-                                      within_correlation_range)
 from validation.studies.cfd54 import Cfd54Result
 from validation.studies.cfd54_physical import PhysicalCfd54Result
 
@@ -136,8 +134,8 @@ def physical_checks(r: PhysicalCfd54Result) -> tuple[Check, ...]:
     """The maximum compression of a physical buffer (no laminar calibration): the CFD p_lower
     at the lumped flows against the lumped one (gating, 1 %), the lumped p_lower against the
     hydrostatic value across the damping group, P_n plus the oil's deceleration (gating, 1 %),
-    each group's CFD drop against the lumped one (gating as section stroke gates the orifice
-    law), and the paper's Fluent peak (not gating: its laminar model's landing)."""
+    and the paper's Fluent peak (not gating: its laminar model's landing). Each hole set's drop
+    at this instant against the CFD is section stroke's (its 100 % instant), counted there."""
     drops = "; ".join(_drop_text(g) for g in r.groups)
     return (
         make_check("cfd54.max_compression_cfd_vs_lumped", "CFD p_lower at the physical "
@@ -158,8 +156,8 @@ def physical_checks(r: PhysicalCfd54Result) -> tuple[Check, ...]:
                         "physical model); P_n is not the gas pressure: the spool still moves at "
                         f"{r.spool_velocity_m_s:+.4f} m/s and drives flow through P_n -> P_1 "
                         f"({(r.p_inner_Pa - r.p_gas_Pa) / 1e6:+.4f} MPa, checked against the "
-                        "CFD by cfd54.max_compression_cfd_vs_lumped and the group checks)"),
-        *(_group_check(g) for g in r.groups if g.point is not None),
+                        "CFD by cfd54.max_compression_cfd_vs_lumped and, per hole set, by "
+                        "section stroke at 100 % of t_max)"),
         not_gating(make_check("cfd54.max_compression_vs_paper", "lumped p_lower at the "
                               "physical landing's maximum compression vs the paper's Fluent peak",
                               r.lumped_p_lower_Pa, r.paper_Pa, PAPER_SOURCE, PAPER_TOLERANCE,
@@ -174,21 +172,3 @@ def _drop_text(g) -> str:
     where = (f" ({g.passage} Re = {g.point.reynolds:.3g}, {g.point.source})"
              if g.point is not None else " (no flow)")
     return f"{g.group} lumped {g.lumped_dp_Pa / 1e3:.4g} kPa, CFD {g.cfd_dp_Pa / 1e3:.4g} kPa{where}"
-
-
-def _group_check(g) -> Check:
-    """One group's CFD drop against the lumped drop at maximum compression; gating as section
-    stroke gates the orifice law (a CFD computation, the hole inside the correlation's L/d)."""
-    point = g.point
-    in_range = within_correlation_range(point)
-    note = (f"{point.passage} carries the group's drop at its lumped flow "
-            f"{point.flow_rate_m3_s:.4g} m^3/s, Re = {point.reynolds:.4g}, L/d = "
-            f"{point.length_over_diameter:.3g}; CFD: {point.source}")
-    if not in_range:
-        note += "; L/d beyond the orifice law's correlation range: extrapolated (non-gating)"
-    return make_check(f"cfd54.max_compression_dp_{point.passage}",
-                      f"ΔP_CFD / ΔP_lumped, {g.group} at maximum compression",
-                      g.cfd_dp_Pa / g.lumped_dp_Pa, 1.0,
-                      CFD_SOURCE.get(point.source, "no CFD reaches this Re"),
-                      STROKE_TOLERANCE, note=note,
-                      gating=point.source in GATING_SOURCES and in_range)
