@@ -21,7 +21,8 @@ from validation.checks.record import for_other_model
 from validation.report.build import STAGES, build_report, run_report
 from validation.report.context import ReportContext
 from validation.resolution import Resolution
-from validation.studies.cfd54_physical import PhysicalCfd54Result
+from validation.studies.cfd54_physical import GroupDrop, PhysicalCfd54Result
+from validation.studies.stroke import StrokePoint
 from validation.studies.reproduction import Landings
 
 CFD54 = next(s for s in STAGES if s.key == "cfd54")
@@ -156,3 +157,12 @@ def test_a_physical_calibration_drives_the_physical_cfd54_stage(tmp_path):
     assert landing.metrics.p_lower_max_Pa != plain.metrics.p_lower_max_Pa   # the tables act
     for name in ("cfd54.max_compression_hydrostatic", "cfd54.max_compression_cfd_vs_lumped"):
         assert checks[name].gating and checks[name].passed, name
+
+
+def test_a_group_drop_takes_the_sign_of_its_flow():
+    """The stroke study's points carry |Q| and |dP|: the group's CFD drop is signed as the
+    lumped flow (a reversed flow drops the pressure the other way), and is zero without flow."""
+    point = StrokePoint(0.1, 0.2, "spool_holes", 2e-4, 900.0, "openfoam", 4e5, 4.2e5, 1e5, 14.8)
+    assert GroupDrop("P_n -> P_1", "spool_holes", 4.2e5, 2e-4, point).cfd_dp_Pa == 4e5
+    assert GroupDrop("P_n -> P_1", "spool_holes", -4.2e5, -2e-4, point).cfd_dp_Pa == -4e5
+    assert GroupDrop("P_2 -> P_n", "inner_holes", 0.0, 0.0, None).cfd_dp_Pa == 0.0

@@ -47,19 +47,20 @@ holes' drop, the annulus (and the one-way valve, closed in compression) the spoo
 
 @dataclass(frozen=True)
 class GroupDrop:
-    """One group's pressure drop at maximum compression (Pa; ``point`` None: no flow)."""
+    """One group's pressure drop at maximum compression (Pa), with the signed lumped flow of
+    its hole set (m^3/s; ``point`` None: no flow)."""
     group: str
     passage: str
     lumped_dp_Pa: float
+    flow_m3_s: float
     point: StrokePoint | None
 
     @property
     def cfd_dp_Pa(self) -> float:
-        """The CFD drop in the flow's direction (0 without flow, nan where no CFD reaches)."""
+        """The CFD drop, signed as the flow (0 without flow, nan where no CFD reaches)."""
         if self.point is None:
             return 0.0
-        return math.copysign(self.point.dp_cfd_Pa, self.point.flow_rate_m3_s
-                             if self.point.flow_rate_m3_s else self.lumped_dp_Pa)
+        return math.copysign(self.point.dp_cfd_Pa, self.flow_m3_s)
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,7 +114,7 @@ def run(buffer, landing, calibration_label: str,
                  "P_n -> P_1": net.p_inner_Pa - net.p_upper_Pa}
     row = {"time_s": event.time_s, "stroke_m": event.stroke_m,
            **{f"q_{name}_m3_s": s.flow_rate_m3_s for name, s in states.items()}}
-    groups = tuple(GroupDrop(group, passage, lumped_dp[group],
+    groups = tuple(GroupDrop(group, passage, lumped_dp[group], states[passage].flow_rate_m3_s,
                              hole_point(buffer, passage, row, tables, limits))
                    for group, passage in GROUP_HOLES)
     missing += tuple(f"{g.group}: {g.passage} at Re = {g.point.reynolds:.4g} has no CFD (beyond "

@@ -39,7 +39,7 @@ def groups_frame(r: PhysicalCfd54Result) -> pd.DataFrame:
     for g in r.groups:
         p = g.point
         rows.append({"group": g.group, "passage": g.passage,
-                     "flow_rate_m3_s": p.flow_rate_m3_s if p else 0.0,
+                     "flow_rate_m3_s": g.flow_m3_s,
                      "reynolds": p.reynolds if p else 0.0,
                      "cfd_source": p.source if p else "no flow",
                      "dp_lumped_Pa": g.lumped_dp_Pa, "dp_cfd_Pa": g.cfd_dp_Pa,
