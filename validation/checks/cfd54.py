@@ -16,8 +16,9 @@ from __future__ import annotations
 from lumped.passages import DEVELOPED_PIPE_ENERGY_FACTOR
 
 from validation.calibration.inertance import InertialLumped
-from validation.checks.record import Check, make_check
+from validation.checks.record import Check, make_check, not_gating
 from validation.studies.cfd54 import Cfd54Result
+from validation.studies.cfd54_physical import PhysicalCfd54Result
 
 AGREEMENT_TOLERANCE = 0.01
 PAPER_TOLERANCE = 0.03
@@ -127,3 +128,47 @@ def _quasi_steady_transient_checks(r: Cfd54Result, inertia_Pa: float) -> tuple:
 def factors_text(i: InertialLumped) -> str:
     """"inner_holes c = 1.2345, ..." of the inertance factors the inertial landing ran."""
     return ", ".join(f"{name} c = {c:.4f}" for name, c in i.factors)
+
+
+def physical_checks(r: PhysicalCfd54Result) -> tuple[Check, ...]:
+    """The maximum compression of a physical buffer (no laminar calibration): the CFD p_lower
+    at the lumped flows against the lumped one (gating, 1 %), the lumped p_lower against the
+    hydrostatic value across the damping group, P_n plus the oil's deceleration (gating, 1 %),
+    and the paper's Fluent peak (not gating: its laminar model's landing). Each hole set's drop
+    at this instant against the CFD is section stroke's (its 100 % instant), counted there."""
+    drops = "; ".join(_drop_text(g) for g in r.groups)
+    return (
+        make_check("cfd54.max_compression_cfd_vs_lumped", "CFD p_lower at the physical "
+                   "landing's maximum compression (P1 + each group's CFD dP at the lumped flows) "
+                   "vs the lumped p_lower", r.cfd_p_lower_Pa, r.lumped_p_lower_Pa,
+                   "physical lumped model (validation.studies.cfd54_physical)",
+                   AGREEMENT_TOLERANCE, unit="Pa",
+                   note=f"t = {r.time_s:.5f} s, P1 = {r.p_gas_Pa / 1e6:.4f} MPa; {drops}; CFD "
+                        f"points above flow2d's laminar reach from {r.cfd_table_file}"),
+        make_check("cfd54.max_compression_hydrostatic", "lumped p_lower at the physical "
+                   "landing's maximum compression vs the hydrostatic value",
+                   r.lumped_p_lower_Pa, r.hydrostatic_p_lower_Pa, "hydrostatics at zero stroke "
+                   "speed across the damping holes: P_n plus the oil's deceleration "
+                   "rho L/A dQ/dt of the P_2 -> P_n group (plug flow)", AGREEMENT_TOLERANCE,
+                   unit="Pa",
+                   note=f"P_n {r.p_inner_Pa / 1e6:.4f} MPa, deceleration "
+                        f"{r.inertial_dp_upstream_Pa / 1e6:+.4f} MPa (not in the quasi-steady "
+                        "physical model); P_n is not the gas pressure: the spool still moves at "
+                        f"{r.spool_velocity_m_s:+.4f} m/s and drives flow through P_n -> P_1 "
+                        f"({(r.p_inner_Pa - r.p_gas_Pa) / 1e6:+.4f} MPa, checked against the "
+                        "CFD by cfd54.max_compression_cfd_vs_lumped and, per hole set, by "
+                        "section stroke at 100 % of t_max)"),
+        not_gating(make_check("cfd54.max_compression_vs_paper", "lumped p_lower at the "
+                              "physical landing's maximum compression vs the paper's Fluent peak",
+                              r.lumped_p_lower_Pa, r.paper_Pa, PAPER_SOURCE, PAPER_TOLERANCE,
+                              unit="Pa"),
+                   "the paper's 54 MPa is the maximum compression of its laminar model's "
+                   "landing (stroke 0.203 m), not of this buffer's"),
+    )
+
+
+def _drop_text(g) -> str:
+    """"P_n -> P_1 lumped 469.7 kPa, CFD 444.8 kPa (spool_holes Re = 1.07e+03, openfoam)"."""
+    where = (f" ({g.passage} Re = {g.point.reynolds:.3g}, {g.point.source})"
+             if g.point is not None else " (no flow)")
+    return f"{g.group} lumped {g.lumped_dp_Pa / 1e3:.4g} kPa, CFD {g.cfd_dp_Pa / 1e3:.4g} kPa{where}"
