@@ -22,7 +22,8 @@ from dataclasses import dataclass
 
 from flow2d.boundary import Inlet
 from flow2d.errors import CaseError, SolverError
-from flow2d.solver import FlowSolution, Problem, SolverSettings, scaled_solution, solve_steady
+from flow2d.solver import (FlowSolution, Problem, SolverSettings, SteadySequence, scaled_solution,
+                           solve_steady)
 
 CONTINUATION_FACTOR = 3.0
 # Longest step of a sweep, as a ratio of flows: MAX_SWEEP_STEP_RATIO below Re =
@@ -210,6 +211,7 @@ def sweep_in_flow(problem: Problem, flows_m3_s, reynolds_per_flow: float,
     if not flows or any(q <= 0.0 for q in flows) or any(b <= a for a, b in zip(flows, flows[1:])):
         raise CaseError(f"sweep flows must be positive and increasing, got {flows_m3_s!r}")
     wanted = set(flows)
+    sequence = SteadySequence(settings)
     pending = sweep_steps(flows, reynolds_per_flow)
     solved: list[tuple[float, FlowSolution]] = []
     points: list[SweepPoint] = []
@@ -217,7 +219,7 @@ def sweep_in_flow(problem: Problem, flows_m3_s, reynolds_per_flow: float,
     while pending:
         flow = pending[0]
         target = with_inlet_flow(problem, flow)
-        solution, used = _solve_from_predictor(target, flow, solved, settings)
+        solution, used = _solve_from_predictor(target, flow, solved, sequence)
         steps += 1
         iterations += used[0]
         wall += used[1]
@@ -243,9 +245,10 @@ def sweep_in_flow(problem: Problem, flows_m3_s, reynolds_per_flow: float,
     return points
 
 
-def _solve_from_predictor(problem: Problem, flow: float, solved, settings):
-    """(solution or None, (residual evaluations, wall s, last residual history)): Newton from
-    the secant predictor, then from the last solution, then (first point) from rest."""
+def _solve_from_predictor(problem: Problem, flow: float, solved, sequence: SteadySequence):
+    """(solution or None, (residual evaluations, wall s, last residual history)): Newton
+    (``sequence.solve``) from the secant predictor, then from the last solution, then (first
+    point) from rest."""
     starts = []
     if len(solved) >= 2:
         (q0, s0), (q1, s1) = solved[-2], solved[-1]
@@ -256,7 +259,7 @@ def _solve_from_predictor(problem: Problem, flow: float, solved, settings):
     started = time.perf_counter()
     for start in starts:
         try:
-            solution = solve_steady(problem, settings, initial=start)
+            solution = sequence.solve(problem, start)
         except SolverError as error:
             evaluations += len(error.residual_history)
             history = error.residual_history

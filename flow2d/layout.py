@@ -95,6 +95,16 @@ class Layout:
                                np.zeros(self.mesh.active.size)])
 
 
+def same_operators(a: Layout, b: Layout) -> bool:
+    """Whether ``flow2d.discretisation.assemble`` gives the same operators on layouts ``a`` and
+    ``b``: one mesh, the same face kinds, wall velocities and outlets (they may differ in the
+    known face values, which enter only through ``Layout.known_full``)."""
+    return (a.mesh is b.mesh and a.n_unknowns == b.n_unknowns
+            and all(np.array_equal(getattr(a, name), getattr(b, name))
+                    for name in ("zkind", "rkind", "zwall_m_s", "rwall_m_s", "zoutlet",
+                                 "outlet_pressure_Pa")))
+
+
 def build_layout(mesh: Mesh, conditions: dict, time_s: float = 0.0) -> Layout:
     """Classify the faces, evaluate the boundary values at ``time_s`` and number the unknowns."""
     zn = mesh.zface_names

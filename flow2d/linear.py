@@ -145,6 +145,57 @@ def lumped_schur_diagonal(jac: sp.spmatrix, n_velocity: int) -> np.ndarray:
     return np.where(schur != 0.0, schur, 1.0)
 
 
+def regularised_lu(jac: sp.spmatrix, n_velocity: int,
+                   regularisation: float = QUASI_DEFINITE_REGULARISATION):
+    """SuperLU factors of the regularised [[A, G], [D, -eps S]] of the saddle-point ``jac``
+    (S: :func:`lumped_schur_diagonal`, eps = ``regularisation``) with the minimum-degree
+    ordering of J + J^T and diagonal pivots (no pivoting): see :class:`QuasiDefiniteSolver`.
+
+    Raises
+    ------
+    RuntimeError
+        From SuperLU when a pivot is zero.
+    """
+    shift = np.zeros(jac.shape[0])
+    shift[n_velocity:] = -regularisation * lumped_schur_diagonal(jac, n_velocity)
+    return spla.splu(sp.csc_matrix(jac + sp.diags(shift)), permc_spec="MMD_AT_PLUS_A",
+                     diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+
+
+def preconditioner_of(jac: sp.spmatrix):
+    """One factorisation of ``jac`` for preconditioning a Krylov solve (``.solve(rhs)``
+    approximates jac^-1 rhs): :func:`regularised_lu` without refinement, whatever the
+    convection (at hole Re 1000 on the 6,200-cell orifice its relative residual is 8e-3 and it
+    holds a third of COLAMD's fill), or the plain LU where the matrix has no saddle-point form
+    or a pivot vanishes.
+
+    Raises
+    ------
+    RuntimeError
+        From SuperLU when the matrix is singular.
+    """
+    jac = sp.csc_matrix(jac)
+    n_velocity = saddle_point_split(jac)
+    if n_velocity is not None:
+        try:
+            return regularised_lu(jac, n_velocity)
+        except RuntimeError:
+            pass
+    return direct_factorise(jac)
+
+
+def preconditioned_solve(jac: sp.spmatrix, preconditioner, rhs: np.ndarray, rtol: float,
+                         max_iterations: int) -> tuple[np.ndarray, int, bool]:
+    """GMRES on ``jac @ x = rhs`` right-preconditioned by ``preconditioner.solve`` (see
+    :func:`preconditioner_of`), restarted every KRYLOV_RESTART iterations; returns x, the
+    iterations used and whether the residual reached ``rtol`` |rhs| (2-norm). Call it within
+    :func:`single_threaded_blas` (entering that costs milliseconds: once per solve, not per
+    call)."""
+    x, iterations, residual = gmres(jac.dot, preconditioner.solve, rhs, rtol,
+                                    min(KRYLOV_RESTART, max_iterations), max_iterations)
+    return x, iterations, bool(np.isfinite(residual) and residual <= rtol * _norm(rhs))
+
+
 class QuasiDefiniteSolver:
     """Sparse LU of a regularised saddle-point matrix, refined against the exact one.
 
@@ -174,13 +225,8 @@ class QuasiDefiniteSolver:
         self.refinements: list[int] = []
         self.fell_back = False
         self._lu = None
-        schur = lumped_schur_diagonal(self.jac, n_velocity)
-        shift = np.zeros(self.jac.shape[0])
-        shift[n_velocity:] = -regularisation * schur
         try:
-            self._qd = spla.splu(sp.csc_matrix(jac + sp.diags(shift)),
-                                 permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0,
-                                 options={"SymmetricMode": True})
+            self._qd = regularised_lu(jac, n_velocity, regularisation)
         except RuntimeError:
             self._fall_back()
 
@@ -255,7 +301,7 @@ class BlockKrylovSolver:
         """x with ``jac @ x = rhs`` to the relative residual ``rtol`` (2-norm)."""
         if self._lu is not None:
             return self._lu.solve(rhs)
-        with _single_threaded_blas():
+        with single_threaded_blas():
             x, iterations, residual = gmres(self.jac.dot, self._precondition, rhs, self.rtol,
                                             min(KRYLOV_RESTART, self.max_iterations),
                                             self.max_iterations)
@@ -267,7 +313,7 @@ class BlockKrylovSolver:
         return self._lu.solve(rhs)
 
 
-def _single_threaded_blas():
+def single_threaded_blas():
     """One BLAS thread for the memory-bound vector work of GMRES.
 
     Threaded BLAS-1/2 calls gain little on vectors and spin-wait badly when the cores are

@@ -11,6 +11,7 @@ diagonal scale) relative to the largest velocity; a solve that stalls or diverge
 """
 from __future__ import annotations
 
+import copy
 import dataclasses
 import time
 from dataclasses import dataclass, field
@@ -20,8 +21,9 @@ import scipy.sparse as sp
 
 from flow2d.discretisation import Fluid, Operators, assemble
 from flow2d.errors import CaseError, SolverError
-from flow2d.layout import Layout, build_layout
-from flow2d.linear import factorise
+from flow2d.layout import Layout, build_layout, same_operators
+from flow2d.linear import (factorise, preconditioned_solve, preconditioner_of,
+                           single_threaded_blas)
 from flow2d.mesh import Mesh
 
 
@@ -37,11 +39,15 @@ class SolverSettings:
         Newton iterations (factorised or chord) before the solve is declared stalled.
     chord_rate : float
         Reuse the factors while each step reduces the residual at least by this factor.
+    frozen_krylov : bool
+        Sequences of solves (``SteadySequence``: the sweeps of ``flow2d.continuation``) by
+        Newton-Krylov on a frozen factorisation (``newton_krylov``); False: each by ``newton``.
     """
 
     residual_target: float = 1e-10
     max_iterations: int = 60
     chord_rate: float = 0.2
+    frozen_krylov: bool = True
 
 
 @dataclass(frozen=True, eq=False)
@@ -143,6 +149,23 @@ class System:
         self.row_scale = _row_scale(self.linear)
         self.n_vel = int((lay.uz_id >= 0).sum() + (lay.ur_id >= 0).sum())
         self.u_ref = max(float(np.max(np.abs(self.k))) if self.k.size else 0.0, 1e-300)
+        self._steady = grid_velocity_full is None and not np.any(inertia_rate)
+
+    def with_known(self, layout: Layout) -> "System | None":
+        """This steady system with the known (Dirichlet) face values of ``layout`` (an inlet's
+        flow changed), sharing the operators and matrices; None where ``layout`` differs in
+        anything the operators depend on (``flow2d.layout.same_operators``) or the system is
+        not steady."""
+        if not (self._steady and same_operators(self.ops.layout, layout)):
+            return None
+        other = copy.copy(self)
+        other.ops = dataclasses.replace(self.ops, layout=layout)
+        other.k = layout.known_full()
+        other.const = self.ops.linear @ other.k + self.ops.constant - self.ops.source
+        other.mk = self.ops.conv_m @ other.k
+        other.pk = self.ops.conv_p @ other.k + self.ops.conv_phi0
+        other.u_ref = max(float(np.max(np.abs(other.k))) if other.k.size else 0.0, 1e-300)
+        return other
 
     def residual(self, x):
         m = self.me @ x + self.mk
@@ -217,6 +240,154 @@ def _line_search(system, x, r, dx, res0):
             break
         step *= 0.5
     return x_new, r_new, res
+
+
+# Newton-Krylov on a frozen factorisation (``newton_krylov``): each Newton correction by GMRES on
+# the current Jacobian to the relative residual (2-norm) eta = the scaled Newton residual itself,
+# clipped to [KRYLOV_NEWTON_RTOL_MIN, KRYLOV_NEWTON_RTOL_MAX]: the linear error eta |r| is then
+# of the order of the quadratic one and Newton's convergence stays quadratic (Eisenstat & Walker
+# 1996, SIAM J. Sci. Comput. 17, 16: forcing terms) ...
+KRYLOV_NEWTON_RTOL_MIN = 1e-8
+KRYLOV_NEWTON_RTOL_MAX = 1e-2
+# ... in at most this many iterations (then the factorisation is renewed at the current
+# Jacobian, and if GMRES fails with that too, the correction is solved exactly) ...
+KRYLOV_NEWTON_MAX_ITERATIONS = 40
+# ... and the factorisation is renewed at the next iterate once a solve takes more than this
+# (one regularised LU of the 6,200-cell orifice costs about 20 GMRES iterations).
+KRYLOV_NEWTON_REFACTOR_ITERATIONS = 25
+
+
+class FrozenFactors:
+    """The factorisation ``newton_krylov`` preconditions with, kept from solve to solve.
+
+    Attributes
+    ----------
+    preconditioner : object or None
+        ``flow2d.linear.preconditioner_of`` of an earlier Jacobian.
+    factorisations : int
+        Factorisations made so far.
+    krylov_iterations : list of int
+        GMRES iterations of each Newton correction.
+    stale : bool
+        Renew the factorisation at the next Jacobian (none yet, or the last correction took more
+        than KRYLOV_NEWTON_REFACTOR_ITERATIONS).
+    """
+
+    def __init__(self):
+        self.preconditioner = None
+        self.factorisations = 0
+        self.krylov_iterations: list[int] = []
+        self.stale = True
+
+    def renew(self, jac: sp.spmatrix):
+        """Factorise ``jac`` and precondition with it from now on."""
+        try:
+            self.preconditioner = preconditioner_of(jac)
+        except RuntimeError as err:  # singular factor
+            raise SolverError(f"linear solve failed: {err}") from err
+        self.factorisations += 1
+        self.stale = False
+
+
+def newton_krylov(system: System, x0: np.ndarray, settings: SolverSettings,
+                  factors: FrozenFactors) -> tuple[np.ndarray, list]:
+    """Damped inexact Newton: each correction by GMRES on the exact Jacobian, preconditioned by
+    the factorisation in ``factors`` (of an earlier Jacobian, possibly of an earlier solve;
+    renewed when GMRES needs many iterations), with ``newton``'s line search and stopping
+    rules. Returns the solution and the residual history.
+
+    Raises
+    ------
+    SolverError
+        If the residual becomes non-finite, stops falling, or the iteration limit is reached.
+    """
+    x = x0.copy()
+    r = system.residual(x)
+    history = [system.norm(x, r)]
+    for _ in range(settings.max_iterations):
+        if history[-1] <= settings.residual_target:
+            return x, history
+        rtol = min(max(history[-1], KRYLOV_NEWTON_RTOL_MIN), KRYLOV_NEWTON_RTOL_MAX)
+        dx = _krylov_correction(system.jacobian(x), -r, rtol, factors)
+        x_new, r_new, res = _line_search(system, x, r, dx, history[-1])
+        if not np.isfinite(res):
+            raise SolverError(f"solve diverged: residual {res!r}", history)
+        if res >= history[-1] and len(history) > 1 and history[-2] <= history[-1]:
+            raise SolverError(f"solve stalled at residual {res:.3e}", history + [res])
+        x, r = x_new, r_new
+        history.append(res)
+    if history[-1] <= settings.residual_target:
+        return x, history
+    raise SolverError(f"solve did not reach the residual target {settings.residual_target:.1e} "
+                      f"in {settings.max_iterations} iterations (residual {history[-1]:.3e})",
+                      history)
+
+
+def _krylov_correction(jac, rhs, rtol: float, factors: FrozenFactors) -> np.ndarray:
+    """dx with jac dx = rhs to the relative residual ``rtol``: GMRES preconditioned by
+    ``factors`` (renewed at ``jac`` first if stale, or once GMRES fails with the old ones); the
+    exact solve of ``_factorise`` if GMRES fails on fresh factors. Marks the factors stale
+    after a solve of more than KRYLOV_NEWTON_REFACTOR_ITERATIONS."""
+    fresh = factors.stale
+    if fresh:
+        factors.renew(jac)
+    dx, iterations, converged = preconditioned_solve(
+        jac, factors.preconditioner, rhs, rtol, KRYLOV_NEWTON_MAX_ITERATIONS)
+    factors.krylov_iterations.append(iterations)
+    if not converged and not fresh:
+        factors.stale = True
+        return _krylov_correction(jac, rhs, rtol, factors)
+    factors.stale = not converged or iterations > KRYLOV_NEWTON_REFACTOR_ITERATIONS
+    return _factorise(jac).solve(rhs) if not converged else dx
+
+
+class SteadySequence:
+    """Steady solves of one problem under changing boundary values (a sweep in the inlet flow),
+    sharing what they can: the assembled operators while only known face values change
+    (``System.with_known``) and, with ``settings.frozen_krylov``, the factorisation of
+    ``newton_krylov`` (``factors``); without it each solve is ``solve_steady``'s.
+
+    Parameters
+    ----------
+    settings : SolverSettings
+    """
+
+    def __init__(self, settings: SolverSettings = SolverSettings()):
+        self.settings = settings
+        self.factors = FrozenFactors()
+        self._last = None  # (problem, system)
+
+    def solve(self, problem: Problem, initial: FlowSolution | None = None) -> FlowSolution:
+        """The steady solution of ``problem`` from ``initial`` (rest if None); raises
+        SolverError as ``solve_steady`` does (and then forgets the factorisation, which may
+        belong to a diverging iterate)."""
+        if not self.settings.frozen_krylov:
+            return solve_steady(problem, self.settings, initial)
+        start = time.perf_counter()
+        layout = build_layout(problem.mesh, problem.conditions)
+        system = self._system(problem, layout)
+        x0 = (initial.state if initial is not None and initial.state is not None
+              else np.zeros(layout.n_unknowns))
+        try:
+            with single_threaded_blas():  # GMRES's vector work (see flow2d.linear)
+                x, history = newton_krylov(system, x0, self.settings, self.factors)
+        except SolverError:
+            self.factors.stale = True
+            raise
+        return solution_of(problem, layout, system, x, history, 0.0, time.perf_counter() - start)
+
+    def _system(self, problem: Problem, layout: Layout) -> System:
+        system = None
+        if self._last is not None:
+            last_problem, last_system = self._last
+            if (last_problem.mesh is problem.mesh and last_problem.fluid == problem.fluid
+                    and last_problem.source is problem.source):
+                system = last_system.with_known(layout)
+        if system is None:
+            zero = np.zeros(layout.n_unknowns)
+            system = System(assemble(layout, problem.fluid, problem.source), zero, zero)
+        self._last = (problem, system)
+        return system
 
 
 def solve_steady(problem: Problem, settings: SolverSettings = SolverSettings(),
