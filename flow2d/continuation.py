@@ -34,6 +34,10 @@ MAX_SWEEP_STEP_RATIO = 10.0
 SWEEP_INERTIAL_REYNOLDS = 30.0
 SWEEP_LINEAR_REYNOLDS = 300.0
 SWEEP_REYNOLDS_STEP = 200.0
+# ... and with Newton-Krylov on a frozen factorisation (``SolverSettings.frozen_krylov``), which
+# does not stall there (1000 -> 2000 in one step: 6 Newton steps, L/d = 2, 16 cells per radius),
+# SWEEP_KRYLOV_REYNOLDS_STEP.
+SWEEP_KRYLOV_REYNOLDS_STEP = 1000.0
 # Times a stalled continuation step may be split at its geometric mean.
 CONTINUATION_SPLITS = 6
 INLET = "inlet"
@@ -153,17 +157,18 @@ class SweepPoint:
     wall_s: float
 
 
-def sweep_steps(flows_m3_s, reynolds_per_flow: float) -> list[float]:
+def sweep_steps(flows_m3_s, reynolds_per_flow: float,
+                reynolds_step: float = SWEEP_REYNOLDS_STEP) -> list[float]:
     """The flows a sweep solves to reach each of ``flows_m3_s`` (increasing, m^3/s): the flows
     themselves and, between two of them, intermediate flows so that no step is longer than
     MAX_SWEEP_STEP_RATIO (CONTINUATION_FACTOR above SWEEP_INERTIAL_REYNOLDS) nor, above
-    SWEEP_LINEAR_REYNOLDS, longer than SWEEP_REYNOLDS_STEP in Re
+    SWEEP_LINEAR_REYNOLDS, longer than ``reynolds_step`` in Re
     (``reynolds_per_flow``: Re per m^3/s of the passage that sets the difficulty)."""
     out, last = [], 0.0
     for flow in flows_m3_s:
         while last > 0.0:
             re_last = last * reynolds_per_flow
-            step = (SWEEP_REYNOLDS_STEP / reynolds_per_flow if re_last >= SWEEP_LINEAR_REYNOLDS
+            step = (reynolds_step / reynolds_per_flow if re_last >= SWEEP_LINEAR_REYNOLDS
                     else math.inf)
             ratio = (MAX_SWEEP_STEP_RATIO if re_last < SWEEP_INERTIAL_REYNOLDS
                      else CONTINUATION_FACTOR)
@@ -212,7 +217,8 @@ def sweep_in_flow(problem: Problem, flows_m3_s, reynolds_per_flow: float,
         raise CaseError(f"sweep flows must be positive and increasing, got {flows_m3_s!r}")
     wanted = set(flows)
     sequence = SteadySequence(settings)
-    pending = sweep_steps(flows, reynolds_per_flow)
+    pending = sweep_steps(flows, reynolds_per_flow, SWEEP_KRYLOV_REYNOLDS_STEP
+                          if settings.frozen_krylov else SWEEP_REYNOLDS_STEP)
     solved: list[tuple[float, FlowSolution]] = []
     points: list[SweepPoint] = []
     steps, iterations, wall, split = 0, 0, 0.0, 0

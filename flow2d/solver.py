@@ -150,6 +150,7 @@ class System:
         self.n_vel = int((lay.uz_id >= 0).sum() + (lay.ur_id >= 0).sum())
         self.u_ref = max(float(np.max(np.abs(self.k))) if self.k.size else 0.0, 1e-300)
         self._steady = grid_velocity_full is None and not np.any(inertia_rate)
+        self._pattern = None
 
     def with_known(self, layout: Layout) -> "System | None":
         """This steady system with the known (Dirichlet) face values of ``layout`` (an inlet's
@@ -178,9 +179,74 @@ class System:
         conv = self.ops.conv_scatter @ (sp.diags(m) @ self.pe + sp.diags(phi) @ self.me)
         return (self.linear + conv).tocsc()
 
+    def pattern_jacobian(self, x):
+        """The Jacobian of :meth:`jacobian`, assembled on its fixed sparsity pattern
+        (``JacobianPattern``, built on the first call and shared by :meth:`with_known`):
+        equal to it up to the order of summation, in a fraction of the time."""
+        if self._pattern is None:
+            self._pattern = JacobianPattern(self.linear, self.ops.conv_scatter, self.pe, self.me)
+        m = self.me @ x + self.mk
+        phi = self.pe @ x + self.pk
+        return self._pattern.matrix(m, phi)
+
     def norm(self, x, r):
         u_ref = max(self.u_ref, float(np.max(np.abs(x[:self.n_vel]))) if self.n_vel else 0.0)
         return float(np.max(np.abs(r / self.row_scale))) / u_ref
+
+
+class JacobianPattern:
+    """The Jacobian L + S diag(m) P + S diag(phi) M of ``System`` on a fixed sparsity pattern.
+
+    Each product S diag(w) A contributes s_it a_tc w_t to entry (i, c) for every pair of
+    nonzeros s_it of S and a_tc of A; the pairs are enumerated once, and the matrix values are
+    then data = L_data + B_m m + B_phi phi with two sparse matrices B mapping the terms' m and
+    phi onto the pattern's entries (compressed columns: ready for SuperLU).
+
+    Parameters
+    ----------
+    linear : scipy.sparse matrix, (n, n)
+    scatter : scipy.sparse matrix, (n, T)
+        S, the convective terms' rows.
+    conv_p, conv_m : scipy.sparse matrix, (T, n)
+        P and M, the terms' transported values and mass fluxes as functions of x.
+    """
+
+    def __init__(self, linear, scatter, conv_p, conv_m):
+        n = linear.shape[0]
+        lin = sp.coo_matrix(linear)
+        parts = [(lin.row, lin.col, lin.data, None)]
+        for matrix in (conv_p, conv_m):
+            parts.append(_product_entries(scatter, matrix))
+        rows = np.concatenate([p[0] for p in parts])
+        cols = np.concatenate([p[1] for p in parts])
+        keys, position = np.unique(cols.astype(np.int64) * n + rows, return_inverse=True)
+        self.shape = (n, n)
+        self.indices = (keys % n).astype(np.int32)
+        self.indptr = np.searchsorted(keys // n, np.arange(n + 1)).astype(np.int32)
+        size = keys.size
+        offsets = np.cumsum([0] + [p[0].size for p in parts])
+        self.base = np.bincount(position[:offsets[1]], weights=lin.data, minlength=size)
+        self.by_term = [sp.csr_matrix((p[2], (position[a:b], p[3])), shape=(size, scatter.shape[1]))
+                        for p, a, b in zip(parts[1:], offsets[1:-1], offsets[2:])]
+
+    def matrix(self, m: np.ndarray, phi: np.ndarray) -> sp.csc_matrix:
+        """The Jacobian (CSC) at the terms' mass fluxes ``m`` and transported values ``phi``."""
+        data = self.base + self.by_term[0] @ m + self.by_term[1] @ phi
+        return sp.csc_matrix((data, self.indices, self.indptr), shape=self.shape)
+
+
+def _product_entries(scatter, matrix):
+    """(rows, cols, values, terms) of S diag(w) A by pairs of nonzeros: entry (i, c) gets
+    value * w[term] for each pair s_it, a_tc."""
+    s = sp.coo_matrix(scatter)
+    a = sp.csr_matrix(matrix)
+    a.sum_duplicates()
+    counts = np.diff(a.indptr)[s.col]
+    first = np.repeat(a.indptr[s.col], counts)
+    within = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+    where = first + within
+    return (np.repeat(s.row, counts), a.indices[where], np.repeat(s.data, counts) * a.data[where],
+            np.repeat(s.col, counts))
 
 
 def _row_scale(matrix: sp.csr_matrix) -> np.ndarray:
@@ -251,10 +317,10 @@ KRYLOV_NEWTON_RTOL_MIN = 1e-8
 KRYLOV_NEWTON_RTOL_MAX = 1e-2
 # ... in at most this many iterations (then the factorisation is renewed at the current
 # Jacobian, and if GMRES fails with that too, the correction is solved exactly) ...
-KRYLOV_NEWTON_MAX_ITERATIONS = 40
+KRYLOV_NEWTON_MAX_ITERATIONS = 25
 # ... and the factorisation is renewed at the next iterate once a solve takes more than this
 # (one regularised LU of the 6,200-cell orifice costs about 20 GMRES iterations).
-KRYLOV_NEWTON_REFACTOR_ITERATIONS = 25
+KRYLOV_NEWTON_REFACTOR_ITERATIONS = 15
 
 
 class FrozenFactors:
@@ -308,7 +374,7 @@ def newton_krylov(system: System, x0: np.ndarray, settings: SolverSettings,
         if history[-1] <= settings.residual_target:
             return x, history
         rtol = min(max(history[-1], KRYLOV_NEWTON_RTOL_MIN), KRYLOV_NEWTON_RTOL_MAX)
-        dx = _krylov_correction(system.jacobian(x), -r, rtol, factors)
+        dx = _krylov_correction(system.pattern_jacobian(x), -r, rtol, factors)
         x_new, r_new, res = _line_search(system, x, r, dx, history[-1])
         if not np.isfinite(res):
             raise SolverError(f"solve diverged: residual {res!r}", history)
