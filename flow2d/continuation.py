@@ -191,7 +191,11 @@ def sweep_in_flow(problem: Problem, flows_m3_s, reynolds_per_flow: float,
     two flows solved last (from the last solution when there is one, from rest at first); if
     Newton stalls from the predictor it is restarted from the last solution, and if that stalls
     too the step is split at the geometric mean (at most ``splits`` times per point).
-    Intermediate flows (:func:`sweep_steps`) keep every step short.
+    Intermediate flows (:func:`sweep_steps`) keep every step short: above
+    SWEEP_LINEAR_REYNOLDS at most SWEEP_KRYLOV_REYNOLDS_STEP in Re with
+    ``settings.frozen_krylov`` (Newton-Krylov on a frozen factorisation,
+    ``flow2d.solver.SteadySequence``) until a step stalls, SWEEP_REYNOLDS_STEP from then on and
+    without it (the factorised/chord Newton of each single solve).
 
     Parameters
     ----------
@@ -217,8 +221,8 @@ def sweep_in_flow(problem: Problem, flows_m3_s, reynolds_per_flow: float,
         raise CaseError(f"sweep flows must be positive and increasing, got {flows_m3_s!r}")
     wanted = set(flows)
     sequence = SteadySequence(settings)
-    pending = sweep_steps(flows, reynolds_per_flow, SWEEP_KRYLOV_REYNOLDS_STEP
-                          if settings.frozen_krylov else SWEEP_REYNOLDS_STEP)
+    reynolds_step = SWEEP_KRYLOV_REYNOLDS_STEP if settings.frozen_krylov else SWEEP_REYNOLDS_STEP
+    pending = sweep_steps(flows, reynolds_per_flow, reynolds_step)
     solved: list[tuple[float, FlowSolution]] = []
     points: list[SweepPoint] = []
     steps, iterations, wall, split = 0, 0, 0.0, 0
@@ -229,6 +233,12 @@ def sweep_in_flow(problem: Problem, flows_m3_s, reynolds_per_flow: float,
         steps += 1
         iterations += used[0]
         wall += used[1]
+        if solution is None and solved and reynolds_step > SWEEP_REYNOLDS_STEP:
+            reynolds_step = SWEEP_REYNOLDS_STEP   # the short steps from here on
+            remaining = [q for q in pending if q in wanted]
+            pending = sweep_steps([solved[-1][0]] + remaining, reynolds_per_flow,
+                                  reynolds_step)[1:]
+            continue
         if solution is None:
             split += 1
             if not solved or split > splits:

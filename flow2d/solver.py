@@ -321,6 +321,9 @@ KRYLOV_NEWTON_MAX_ITERATIONS = 25
 # ... and the factorisation is renewed at the next iterate once a solve takes more than this
 # (one regularised LU of the 6,200-cell orifice costs about 20 GMRES iterations).
 KRYLOV_NEWTON_REFACTOR_ITERATIONS = 15
+# A solve whose residual has not fallen tenfold over this many Newton steps is stalled (near a
+# fold of a coarse mesh's branch, damped steps crawl at a constant residual for 60 steps).
+KRYLOV_NEWTON_PROGRESS_STEPS = 12
 
 
 class FrozenFactors:
@@ -382,6 +385,10 @@ def newton_krylov(system: System, x0: np.ndarray, settings: SolverSettings,
             raise SolverError(f"solve stalled at residual {res:.3e}", history + [res])
         x, r = x_new, r_new
         history.append(res)
+        if (len(history) > KRYLOV_NEWTON_PROGRESS_STEPS
+                and res > 0.1 * history[-1 - KRYLOV_NEWTON_PROGRESS_STEPS]):
+            raise SolverError(f"solve stalled at residual {res:.3e} (not a tenfold fall in "
+                              f"{KRYLOV_NEWTON_PROGRESS_STEPS} steps)", history)
     if history[-1] <= settings.residual_target:
         return x, history
     raise SolverError(f"solve did not reach the residual target {settings.residual_target:.1e} "
