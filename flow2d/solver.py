@@ -279,7 +279,7 @@ def newton(system: System, x0: np.ndarray, settings: SolverSettings) -> tuple[np
             return x, history
         if lu is None:
             lu = _factorise(system.jacobian(x))
-        x_new, r_new, res = _line_search(system, x, r, lu.solve(-r), history[-1])
+        x_new, r_new, res, _ = _line_search(system, x, r, lu.solve(-r), history[-1])
         if not np.isfinite(res):
             raise SolverError(f"solve diverged: residual {res!r}", history)
         if res > settings.chord_rate * history[-1]:
@@ -296,7 +296,8 @@ def newton(system: System, x0: np.ndarray, settings: SolverSettings) -> tuple[np
 
 
 def _line_search(system, x, r, dx, res0):
-    """Halve the step until the scaled residual falls (at most 6 halvings)."""
+    """Halve the step until the scaled residual falls (at most 6 halvings); returns the new
+    iterate, its residual vector and scaled residual, and the step taken (1 = Newton's)."""
     step = 1.0
     for _ in range(7):
         x_new = x + step * dx
@@ -305,7 +306,7 @@ def _line_search(system, x, r, dx, res0):
         if res < res0 or not np.isfinite(res0):
             break
         step *= 0.5
-    return x_new, r_new, res
+    return x_new, r_new, res, step
 
 
 # Newton-Krylov on a frozen factorisation (``newton_krylov``): each Newton correction by GMRES on
@@ -378,11 +379,13 @@ def newton_krylov(system: System, x0: np.ndarray, settings: SolverSettings,
             return x, history
         rtol = min(max(history[-1], KRYLOV_NEWTON_RTOL_MIN), KRYLOV_NEWTON_RTOL_MAX)
         dx = _krylov_correction(system.pattern_jacobian(x), -r, rtol, factors)
-        x_new, r_new, res = _line_search(system, x, r, dx, history[-1])
+        x_new, r_new, res, step = _line_search(system, x, r, dx, history[-1])
         if not np.isfinite(res):
             raise SolverError(f"solve diverged: residual {res!r}", history)
         if res >= history[-1] and len(history) > 1 and history[-2] <= history[-1]:
             raise SolverError(f"solve stalled at residual {res:.3e}", history + [res])
+        if step < 1.0:   # far from the solution: the Jacobian changes fast from step to step
+            factors.stale = True
         x, r = x_new, r_new
         history.append(res)
         if (len(history) > KRYLOV_NEWTON_PROGRESS_STEPS

@@ -59,19 +59,36 @@ def test_a_layout_with_other_walls_does_not_share_the_operators():
     assert system.with_known(layout) is not None
 
 
-@pytest.mark.parametrize("length_over_diameter", [0.5, 5.0])
-def test_the_krylov_sweep_reaches_the_chord_newton_answer_to_re_2000(length_over_diameter):
-    """Both algorithms converge to the residual target at every point, and the C_d agree to
-    far below the residual's own effect (1e-8 relative), on a coarse mesh (8 cells per radius);
-    the Krylov sweep takes the longer steps of SWEEP_KRYLOV_REYNOLDS_STEP above Re 300."""
+def _same_answer(length_over_diameter, reynolds, cells_per_radius):
+    """Both algorithms converge to the residual target at every point, and their C_d agree to
+    far below the effect of that residual (1e-8 relative)."""
     geometry = OrificeGeometry(A, 2 * length_over_diameter * A, MU, RHO)
-    reynolds = (1.0, 100.0, 1000.0, 2000.0)
-    krylov = orifice_sweep(geometry, reynolds, 8, 20 * A)
-    chord = orifice_sweep(geometry, reynolds, 8, 20 * A, SolverSettings(frozen_krylov=False))
+    krylov = orifice_sweep(geometry, reynolds, cells_per_radius, 20 * A)
+    chord = orifice_sweep(geometry, reynolds, cells_per_radius, 20 * A,
+                          SolverSettings(frozen_krylov=False))
     assert krylov.failure is None and chord.failure is None
     np.testing.assert_allclose(krylov.discharge_coefficient, chord.discharge_coefficient,
                                rtol=1e-8)
     assert sum(krylov.newton_iterations) < sum(chord.newton_iterations)
+
+
+def test_the_krylov_sweep_reaches_the_chord_newton_answer_to_re_300():
+    """L/d = 2 on 8 cells per radius (both stall near Re 800 on it)."""
+    _same_answer(2.0, (1.0, 100.0, 300.0), 8)
+
+
+@pytest.mark.slow
+def test_the_krylov_sweep_reaches_the_chord_newton_answer_to_re_1000():
+    """L/d = 2 on 12 cells per radius (both reach Re 1347 and stall at 1400)."""
+    _same_answer(2.0, (1.0, 100.0, 1000.0), 12)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("length_over_diameter", [0.5, 5.0])
+def test_the_krylov_sweep_reaches_the_chord_newton_answer_to_re_2000(length_over_diameter):
+    """The default mesh (16 cells per radius); above Re 300 the Krylov sweep takes the long
+    steps of SWEEP_KRYLOV_REYNOLDS_STEP (1000 -> 2000 in one)."""
+    _same_answer(length_over_diameter, (1.0, 100.0, 1000.0, 2000.0), 16)
 
 
 def test_the_sequence_converges_below_the_target_and_reuses_its_factorisation():
