@@ -167,12 +167,7 @@ def preconditioner_of(jac: sp.spmatrix):
     approximates jac^-1 rhs): :func:`regularised_lu` without refinement, whatever the
     convection (at hole Re 1000 on the 6,200-cell orifice its relative residual is 8e-3 and it
     holds a third of COLAMD's fill), or the plain LU where the matrix has no saddle-point form
-    or a pivot vanishes.
-
-    Raises
-    ------
-    RuntimeError
-        From SuperLU when the matrix is singular.
+    or a pivot vanishes. Raises SuperLU's RuntimeError if ``jac`` is singular.
     """
     jac = sp.csc_matrix(jac)
     n_velocity = saddle_point_split(jac)

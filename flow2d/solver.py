@@ -5,6 +5,9 @@ of the discrete residual (``flow2d.linear.factorise``: sparse LU for small syste
 block-preconditioned GMRES for large ones) and reuses the factors (or the preconditioner) while
 the residual keeps falling fast (chord steps), so creeping flow costs one factorisation. A
 backtracking line search keeps Newton steps from overshooting at high Re.
+Sequences of steady solves (``SteadySequence``: the sweeps in the inlet flow) instead take
+Newton-Krylov steps (``newton_krylov``): GMRES on the current Jacobian, assembled on its fixed
+sparsity pattern (``JacobianPattern``), preconditioned by the LU of an earlier one.
 Convergence is measured by a scaled residual in velocity units (each row divided by its
 diagonal scale) relative to the largest velocity; a solve that stalls or diverges raises
 ``SolverError`` with the residual history, never returns a number.
@@ -280,14 +283,30 @@ def newton(system: System, x0: np.ndarray, settings: SolverSettings) -> tuple[np
         if lu is None:
             lu = _factorise(system.jacobian(x))
         x_new, r_new, res, _ = _line_search(system, x, r, lu.solve(-r), history[-1])
-        if not np.isfinite(res):
-            raise SolverError(f"solve diverged: residual {res!r}", history)
+        _check_finite(res, history)
         if res > settings.chord_rate * history[-1]:
             lu = None  # slow: refactorise at the new iterate
-        if res >= history[-1] and lu is None and len(history) > 1 and history[-2] <= history[-1]:
-            raise SolverError(f"solve stalled at residual {res:.3e}", history + [res])
+        _check_falling(res, history, lu is None)
         x, r = x_new, r_new
         history.append(res)
+    return _finished(x, history, settings)
+
+
+def _check_finite(res: float, history: list):
+    """SolverError ("diverged") if the new scaled residual ``res`` is not finite."""
+    if not np.isfinite(res):
+        raise SolverError(f"solve diverged: residual {res!r}", history)
+
+
+def _check_falling(res: float, history: list, fresh: bool):
+    """SolverError ("stalled") if the residual ``res`` after a step with ``fresh`` factors did
+    not fall, nor did it at the step before."""
+    if res >= history[-1] and fresh and len(history) > 1 and history[-2] <= history[-1]:
+        raise SolverError(f"solve stalled at residual {res:.3e}", history + [res])
+
+
+def _finished(x: np.ndarray, history: list, settings: SolverSettings):
+    """(x, history) if the last residual meets the target, else SolverError (iteration limit)."""
     if history[-1] <= settings.residual_target:
         return x, history
     raise SolverError(f"solve did not reach the residual target {settings.residual_target:.1e} "
@@ -312,8 +331,8 @@ def _line_search(system, x, r, dx, res0):
 # Newton-Krylov on a frozen factorisation (``newton_krylov``): each Newton correction by GMRES on
 # the current Jacobian to the relative residual (2-norm) eta = the scaled Newton residual itself,
 # clipped to [KRYLOV_NEWTON_RTOL_MIN, KRYLOV_NEWTON_RTOL_MAX]: the linear error eta |r| is then
-# of the order of the quadratic one and Newton's convergence stays quadratic (Eisenstat & Walker
-# 1996, SIAM J. Sci. Comput. 17, 16: forcing terms) ...
+# of the order of the quadratic one and Newton's convergence stays quadratic (Dembo, Eisenstat
+# & Steihaug 1982; Eisenstat & Walker 1996: docs/references.md) ...
 KRYLOV_NEWTON_RTOL_MIN = 1e-8
 KRYLOV_NEWTON_RTOL_MAX = 1e-2
 # ... in at most this many iterations (then the factorisation is renewed at the current
@@ -364,15 +383,10 @@ def newton_krylov(system: System, x0: np.ndarray, settings: SolverSettings,
     """Damped inexact Newton: each correction by GMRES on the exact Jacobian, preconditioned by
     the factorisation in ``factors`` (of an earlier Jacobian, possibly of an earlier solve;
     renewed when GMRES needs many iterations), with ``newton``'s line search and stopping
-    rules. Returns the solution and the residual history.
-
-    Raises
-    ------
-    SolverError
-        If the residual becomes non-finite, stops falling, or the iteration limit is reached.
+    rules (and one more: no tenfold fall in KRYLOV_NEWTON_PROGRESS_STEPS steps is a stall).
+    Returns the solution and the residual history; raises SolverError as ``newton`` does.
     """
-    x = x0.copy()
-    r = system.residual(x)
+    x, r = x0.copy(), system.residual(x0)
     history = [system.norm(x, r)]
     for _ in range(settings.max_iterations):
         if history[-1] <= settings.residual_target:
@@ -380,10 +394,8 @@ def newton_krylov(system: System, x0: np.ndarray, settings: SolverSettings,
         rtol = min(max(history[-1], KRYLOV_NEWTON_RTOL_MIN), KRYLOV_NEWTON_RTOL_MAX)
         dx = _krylov_correction(system.pattern_jacobian(x), -r, rtol, factors)
         x_new, r_new, res, step = _line_search(system, x, r, dx, history[-1])
-        if not np.isfinite(res):
-            raise SolverError(f"solve diverged: residual {res!r}", history)
-        if res >= history[-1] and len(history) > 1 and history[-2] <= history[-1]:
-            raise SolverError(f"solve stalled at residual {res:.3e}", history + [res])
+        _check_finite(res, history)
+        _check_falling(res, history, True)
         if step < 1.0:   # far from the solution: the Jacobian changes fast from step to step
             factors.stale = True
         x, r = x_new, r_new
@@ -392,11 +404,7 @@ def newton_krylov(system: System, x0: np.ndarray, settings: SolverSettings,
                 and res > 0.1 * history[-1 - KRYLOV_NEWTON_PROGRESS_STEPS]):
             raise SolverError(f"solve stalled at residual {res:.3e} (not a tenfold fall in "
                               f"{KRYLOV_NEWTON_PROGRESS_STEPS} steps)", history)
-    if history[-1] <= settings.residual_target:
-        return x, history
-    raise SolverError(f"solve did not reach the residual target {settings.residual_target:.1e} "
-                      f"in {settings.max_iterations} iterations (residual {history[-1]:.3e})",
-                      history)
+    return _finished(x, history, settings)
 
 
 def _krylov_correction(jac, rhs, rtol: float, factors: FrozenFactors) -> np.ndarray:
