@@ -180,15 +180,20 @@ def preconditioner_of(jac: sp.spmatrix):
 
 
 def preconditioned_solve(jac: sp.spmatrix, preconditioner, rhs: np.ndarray, rtol: float,
-                         max_iterations: int) -> tuple[np.ndarray, int, bool]:
+                         max_iterations: int, row_weights: np.ndarray) -> tuple[np.ndarray, int,
+                                                                                bool]:
     """GMRES on ``jac @ x = rhs`` right-preconditioned by ``preconditioner.solve`` (see
-    :func:`preconditioner_of`), restarted every KRYLOV_RESTART iterations; returns x, the
-    iterations used and whether the residual reached ``rtol`` |rhs| (2-norm). Call it within
+    :func:`preconditioner_of`), restarted every KRYLOV_RESTART iterations, its residual weighted
+    row by row by ``row_weights`` (W): GMRES runs on W J with the preconditioner M^-1 W^-1, so
+    W J M^-1 W^-1 is near the identity when M is near J. Returns x, the iterations used and
+    whether |W (rhs - J x)| reached ``rtol`` |W rhs| (2-norm). Call it within
     :func:`single_threaded_blas` (entering that costs milliseconds: once per solve, not per
     call)."""
-    x, iterations, residual = gmres(jac.dot, preconditioner.solve, rhs, rtol,
-                                    min(KRYLOV_RESTART, max_iterations), max_iterations)
-    return x, iterations, bool(np.isfinite(residual) and residual <= rtol * _norm(rhs))
+    weighted = row_weights * rhs
+    x, iterations, residual = gmres(lambda v: row_weights * jac.dot(v),
+                                    lambda v: preconditioner.solve(v / row_weights), weighted,
+                                    rtol, min(KRYLOV_RESTART, max_iterations), max_iterations)
+    return x, iterations, bool(np.isfinite(residual) and residual <= rtol * _norm(weighted))
 
 
 class QuasiDefiniteSolver:

@@ -392,7 +392,8 @@ def newton_krylov(system: System, x0: np.ndarray, settings: SolverSettings,
         if history[-1] <= settings.residual_target:
             return x, history
         rtol = min(max(history[-1], KRYLOV_NEWTON_RTOL_MIN), KRYLOV_NEWTON_RTOL_MAX)
-        dx = _krylov_correction(system.pattern_jacobian(x), -r, rtol, factors)
+        dx = _krylov_correction(system.pattern_jacobian(x), -r, rtol, factors,
+                                1.0 / system.row_scale)
         x_new, r_new, res, step = _line_search(system, x, r, dx, history[-1])
         _check_finite(res, history)
         _check_falling(res, history, True)
@@ -407,8 +408,11 @@ def newton_krylov(system: System, x0: np.ndarray, settings: SolverSettings,
     return _finished(x, history, settings)
 
 
-def _krylov_correction(jac, rhs, rtol: float, factors: FrozenFactors) -> np.ndarray:
-    """dx with jac dx = rhs to the relative residual ``rtol``: GMRES preconditioned by
+def _krylov_correction(jac, rhs, rtol: float, factors: FrozenFactors,
+                       row_weights: np.ndarray) -> np.ndarray:
+    """dx with jac dx = rhs to the relative residual ``rtol`` (each row weighted by
+    ``row_weights``, as the Newton norm weighs it: the continuity rows count as much as the
+    momentum rows, whose force units would otherwise swamp them): GMRES preconditioned by
     ``factors`` (renewed at ``jac`` first if stale, or once GMRES fails with the old ones); the
     exact solve of ``_factorise`` if GMRES fails on fresh factors. Marks the factors stale
     after a solve of more than KRYLOV_NEWTON_REFACTOR_ITERATIONS."""
@@ -416,11 +420,11 @@ def _krylov_correction(jac, rhs, rtol: float, factors: FrozenFactors) -> np.ndar
     if fresh:
         factors.renew(jac)
     dx, iterations, converged = preconditioned_solve(
-        jac, factors.preconditioner, rhs, rtol, KRYLOV_NEWTON_MAX_ITERATIONS)
+        jac, factors.preconditioner, rhs, rtol, KRYLOV_NEWTON_MAX_ITERATIONS, row_weights)
     factors.krylov_iterations.append(iterations)
     if not converged and not fresh:
         factors.stale = True
-        return _krylov_correction(jac, rhs, rtol, factors)
+        return _krylov_correction(jac, rhs, rtol, factors, row_weights)
     factors.stale = not converged or iterations > KRYLOV_NEWTON_REFACTOR_ITERATIONS
     return _factorise(jac).solve(rhs) if not converged else dx
 
