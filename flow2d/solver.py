@@ -152,7 +152,8 @@ class System:
         self.row_scale = _row_scale(self.linear)
         self.n_vel = int((lay.uz_id >= 0).sum() + (lay.ur_id >= 0).sum())
         self.u_ref = max(float(np.max(np.abs(self.k))) if self.k.size else 0.0, 1e-300)
-        self._steady = grid_velocity_full is None and not np.any(inertia_rate)
+        self._steady = (grid_velocity_full is None and not np.any(inertia_rate)
+                        and not np.any(history_term))
         self._pattern = None
 
     def with_known(self, layout: Layout) -> "System | None":
