@@ -233,7 +233,8 @@ def sweep_in_flow(problem: Problem, flows_m3_s, reynolds_per_flow: float,
         steps += 1
         iterations += used[0]
         wall += used[1]
-        if solution is None and solved and reynolds_step > SWEEP_REYNOLDS_STEP:
+        if (solution is None and solved and reynolds_step > SWEEP_REYNOLDS_STEP
+                and solved[-1][0] * reynolds_per_flow >= SWEEP_LINEAR_REYNOLDS):
             reynolds_step = SWEEP_REYNOLDS_STEP   # the short steps from here on
             remaining = [q for q in pending if q in wanted]
             pending = sweep_steps([solved[-1][0]] + remaining, reynolds_per_flow,
