@@ -22,7 +22,8 @@ from dataclasses import dataclass
 
 from flow2d.boundary import Inlet
 from flow2d.errors import CaseError, SolverError
-from flow2d.solver import FlowSolution, Problem, SolverSettings, scaled_solution, solve_steady
+from flow2d.solver import (FlowSolution, Problem, SolverSettings, SteadySequence, scaled_solution,
+                           solve_steady)
 
 CONTINUATION_FACTOR = 3.0
 # Longest step of a sweep, as a ratio of flows: MAX_SWEEP_STEP_RATIO below Re =
@@ -33,6 +34,10 @@ MAX_SWEEP_STEP_RATIO = 10.0
 SWEEP_INERTIAL_REYNOLDS = 30.0
 SWEEP_LINEAR_REYNOLDS = 300.0
 SWEEP_REYNOLDS_STEP = 200.0
+# ... and with Newton-Krylov on a frozen factorisation (``SolverSettings.frozen_krylov``), which
+# does not stall there (1000 -> 2000 in one step: 6 Newton steps, L/d = 2, 16 cells per radius),
+# SWEEP_KRYLOV_REYNOLDS_STEP.
+SWEEP_KRYLOV_REYNOLDS_STEP = 1000.0
 # Times a stalled continuation step may be split at its geometric mean.
 CONTINUATION_SPLITS = 6
 INLET = "inlet"
@@ -152,17 +157,18 @@ class SweepPoint:
     wall_s: float
 
 
-def sweep_steps(flows_m3_s, reynolds_per_flow: float) -> list[float]:
+def sweep_steps(flows_m3_s, reynolds_per_flow: float,
+                reynolds_step: float = SWEEP_REYNOLDS_STEP) -> list[float]:
     """The flows a sweep solves to reach each of ``flows_m3_s`` (increasing, m^3/s): the flows
     themselves and, between two of them, intermediate flows so that no step is longer than
     MAX_SWEEP_STEP_RATIO (CONTINUATION_FACTOR above SWEEP_INERTIAL_REYNOLDS) nor, above
-    SWEEP_LINEAR_REYNOLDS, longer than SWEEP_REYNOLDS_STEP in Re
+    SWEEP_LINEAR_REYNOLDS, longer than ``reynolds_step`` in Re
     (``reynolds_per_flow``: Re per m^3/s of the passage that sets the difficulty)."""
     out, last = [], 0.0
     for flow in flows_m3_s:
         while last > 0.0:
             re_last = last * reynolds_per_flow
-            step = (SWEEP_REYNOLDS_STEP / reynolds_per_flow if re_last >= SWEEP_LINEAR_REYNOLDS
+            step = (reynolds_step / reynolds_per_flow if re_last >= SWEEP_LINEAR_REYNOLDS
                     else math.inf)
             ratio = (MAX_SWEEP_STEP_RATIO if re_last < SWEEP_INERTIAL_REYNOLDS
                      else CONTINUATION_FACTOR)
@@ -185,7 +191,11 @@ def sweep_in_flow(problem: Problem, flows_m3_s, reynolds_per_flow: float,
     two flows solved last (from the last solution when there is one, from rest at first); if
     Newton stalls from the predictor it is restarted from the last solution, and if that stalls
     too the step is split at the geometric mean (at most ``splits`` times per point).
-    Intermediate flows (:func:`sweep_steps`) keep every step short.
+    Intermediate flows (:func:`sweep_steps`) keep every step short: above
+    SWEEP_LINEAR_REYNOLDS at most SWEEP_KRYLOV_REYNOLDS_STEP in Re with
+    ``settings.frozen_krylov`` (Newton-Krylov on a frozen factorisation,
+    ``flow2d.solver.SteadySequence``) until a step stalls, SWEEP_REYNOLDS_STEP from then on and
+    without it (the factorised/chord Newton of each single solve).
 
     Parameters
     ----------
@@ -210,17 +220,26 @@ def sweep_in_flow(problem: Problem, flows_m3_s, reynolds_per_flow: float,
     if not flows or any(q <= 0.0 for q in flows) or any(b <= a for a, b in zip(flows, flows[1:])):
         raise CaseError(f"sweep flows must be positive and increasing, got {flows_m3_s!r}")
     wanted = set(flows)
-    pending = sweep_steps(flows, reynolds_per_flow)
+    sequence = SteadySequence(settings)
+    reynolds_step = SWEEP_KRYLOV_REYNOLDS_STEP if settings.frozen_krylov else SWEEP_REYNOLDS_STEP
+    pending = sweep_steps(flows, reynolds_per_flow, reynolds_step)
     solved: list[tuple[float, FlowSolution]] = []
     points: list[SweepPoint] = []
     steps, iterations, wall, split = 0, 0, 0.0, 0
     while pending:
         flow = pending[0]
         target = with_inlet_flow(problem, flow)
-        solution, used = _solve_from_predictor(target, flow, solved, settings)
+        solution, used = _solve_from_predictor(target, flow, solved, sequence)
         steps += 1
         iterations += used[0]
         wall += used[1]
+        if (solution is None and solved and reynolds_step > SWEEP_REYNOLDS_STEP
+                and solved[-1][0] * reynolds_per_flow >= SWEEP_LINEAR_REYNOLDS):
+            reynolds_step = SWEEP_REYNOLDS_STEP   # the short steps from here on
+            remaining = [q for q in pending if q in wanted]
+            pending = sweep_steps([solved[-1][0]] + remaining, reynolds_per_flow,
+                                  reynolds_step)[1:]
+            continue
         if solution is None:
             split += 1
             if not solved or split > splits:
@@ -243,9 +262,10 @@ def sweep_in_flow(problem: Problem, flows_m3_s, reynolds_per_flow: float,
     return points
 
 
-def _solve_from_predictor(problem: Problem, flow: float, solved, settings):
-    """(solution or None, (residual evaluations, wall s, last residual history)): Newton from
-    the secant predictor, then from the last solution, then (first point) from rest."""
+def _solve_from_predictor(problem: Problem, flow: float, solved, sequence: SteadySequence):
+    """(solution or None, (residual evaluations, wall s, last residual history)): Newton
+    (``sequence.solve``) from the secant predictor, then from the last solution, then (first
+    point) from rest."""
     starts = []
     if len(solved) >= 2:
         (q0, s0), (q1, s1) = solved[-2], solved[-1]
@@ -256,7 +276,7 @@ def _solve_from_predictor(problem: Problem, flow: float, solved, settings):
     started = time.perf_counter()
     for start in starts:
         try:
-            solution = solve_steady(problem, settings, initial=start)
+            solution = sequence.solve(problem, start)
         except SolverError as error:
             evaluations += len(error.residual_history)
             history = error.residual_history

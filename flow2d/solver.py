@@ -5,12 +5,16 @@ of the discrete residual (``flow2d.linear.factorise``: sparse LU for small syste
 block-preconditioned GMRES for large ones) and reuses the factors (or the preconditioner) while
 the residual keeps falling fast (chord steps), so creeping flow costs one factorisation. A
 backtracking line search keeps Newton steps from overshooting at high Re.
+Sequences of steady solves (``SteadySequence``: the sweeps in the inlet flow) instead take
+Newton-Krylov steps (``newton_krylov``): GMRES on the current Jacobian, assembled on its fixed
+sparsity pattern (``JacobianPattern``), preconditioned by the LU of an earlier one.
 Convergence is measured by a scaled residual in velocity units (each row divided by its
 diagonal scale) relative to the largest velocity; a solve that stalls or diverges raises
 ``SolverError`` with the residual history, never returns a number.
 """
 from __future__ import annotations
 
+import copy
 import dataclasses
 import time
 from dataclasses import dataclass, field
@@ -20,8 +24,9 @@ import scipy.sparse as sp
 
 from flow2d.discretisation import Fluid, Operators, assemble
 from flow2d.errors import CaseError, SolverError
-from flow2d.layout import Layout, build_layout
-from flow2d.linear import factorise
+from flow2d.layout import Layout, build_layout, same_operators
+from flow2d.linear import (factorise, preconditioned_solve, preconditioner_of,
+                           single_threaded_blas)
 from flow2d.mesh import Mesh
 
 
@@ -37,11 +42,15 @@ class SolverSettings:
         Newton iterations (factorised or chord) before the solve is declared stalled.
     chord_rate : float
         Reuse the factors while each step reduces the residual at least by this factor.
+    frozen_krylov : bool
+        Sequences of solves (``SteadySequence``: the sweeps of ``flow2d.continuation``) by
+        Newton-Krylov on a frozen factorisation (``newton_krylov``); False: each by ``newton``.
     """
 
     residual_target: float = 1e-10
     max_iterations: int = 60
     chord_rate: float = 0.2
+    frozen_krylov: bool = True
 
 
 @dataclass(frozen=True, eq=False)
@@ -143,6 +152,25 @@ class System:
         self.row_scale = _row_scale(self.linear)
         self.n_vel = int((lay.uz_id >= 0).sum() + (lay.ur_id >= 0).sum())
         self.u_ref = max(float(np.max(np.abs(self.k))) if self.k.size else 0.0, 1e-300)
+        self._steady = (grid_velocity_full is None and not np.any(inertia_rate)
+                        and not np.any(history_term))
+        self._pattern = None
+
+    def with_known(self, layout: Layout) -> "System | None":
+        """This steady system with the known (Dirichlet) face values of ``layout`` (an inlet's
+        flow changed), sharing the operators and matrices; None where ``layout`` differs in
+        anything the operators depend on (``flow2d.layout.same_operators``) or the system is
+        not steady."""
+        if not (self._steady and same_operators(self.ops.layout, layout)):
+            return None
+        other = copy.copy(self)
+        other.ops = dataclasses.replace(self.ops, layout=layout)
+        other.k = layout.known_full()
+        other.const = self.ops.linear @ other.k + self.ops.constant - self.ops.source
+        other.mk = self.ops.conv_m @ other.k
+        other.pk = self.ops.conv_p @ other.k + self.ops.conv_phi0
+        other.u_ref = max(float(np.max(np.abs(other.k))) if other.k.size else 0.0, 1e-300)
+        return other
 
     def residual(self, x):
         m = self.me @ x + self.mk
@@ -155,9 +183,74 @@ class System:
         conv = self.ops.conv_scatter @ (sp.diags(m) @ self.pe + sp.diags(phi) @ self.me)
         return (self.linear + conv).tocsc()
 
+    def pattern_jacobian(self, x):
+        """The Jacobian of :meth:`jacobian`, assembled on its fixed sparsity pattern
+        (``JacobianPattern``, built on the first call and shared by :meth:`with_known`):
+        equal to it up to the order of summation, in a fraction of the time."""
+        if self._pattern is None:
+            self._pattern = JacobianPattern(self.linear, self.ops.conv_scatter, self.pe, self.me)
+        m = self.me @ x + self.mk
+        phi = self.pe @ x + self.pk
+        return self._pattern.matrix(m, phi)
+
     def norm(self, x, r):
         u_ref = max(self.u_ref, float(np.max(np.abs(x[:self.n_vel]))) if self.n_vel else 0.0)
         return float(np.max(np.abs(r / self.row_scale))) / u_ref
+
+
+class JacobianPattern:
+    """The Jacobian L + S diag(m) P + S diag(phi) M of ``System`` on a fixed sparsity pattern.
+
+    Each product S diag(w) A contributes s_it a_tc w_t to entry (i, c) for every pair of
+    nonzeros s_it of S and a_tc of A; the pairs are enumerated once, and the matrix values are
+    then data = L_data + B_m m + B_phi phi with two sparse matrices B mapping the terms' m and
+    phi onto the pattern's entries (compressed columns: ready for SuperLU).
+
+    Parameters
+    ----------
+    linear : scipy.sparse matrix, (n, n)
+    scatter : scipy.sparse matrix, (n, T)
+        S, the convective terms' rows.
+    conv_p, conv_m : scipy.sparse matrix, (T, n)
+        P and M, the terms' transported values and mass fluxes as functions of x.
+    """
+
+    def __init__(self, linear, scatter, conv_p, conv_m):
+        n = linear.shape[0]
+        lin = sp.coo_matrix(linear)
+        parts = [(lin.row, lin.col, lin.data, None)]
+        for matrix in (conv_p, conv_m):
+            parts.append(_product_entries(scatter, matrix))
+        rows = np.concatenate([p[0] for p in parts])
+        cols = np.concatenate([p[1] for p in parts])
+        keys, position = np.unique(cols.astype(np.int64) * n + rows, return_inverse=True)
+        self.shape = (n, n)
+        self.indices = (keys % n).astype(np.int32)
+        self.indptr = np.searchsorted(keys // n, np.arange(n + 1)).astype(np.int32)
+        size = keys.size
+        offsets = np.cumsum([0] + [p[0].size for p in parts])
+        self.base = np.bincount(position[:offsets[1]], weights=lin.data, minlength=size)
+        self.by_term = [sp.csr_matrix((p[2], (position[a:b], p[3])), shape=(size, scatter.shape[1]))
+                        for p, a, b in zip(parts[1:], offsets[1:-1], offsets[2:])]
+
+    def matrix(self, m: np.ndarray, phi: np.ndarray) -> sp.csc_matrix:
+        """The Jacobian (CSC) at the terms' mass fluxes ``m`` and transported values ``phi``."""
+        data = self.base + self.by_term[0] @ m + self.by_term[1] @ phi
+        return sp.csc_matrix((data, self.indices, self.indptr), shape=self.shape)
+
+
+def _product_entries(scatter, matrix):
+    """(rows, cols, values, terms) of S diag(w) A by pairs of nonzeros: entry (i, c) gets
+    value * w[term] for each pair s_it, a_tc."""
+    s = sp.coo_matrix(scatter)
+    a = sp.csr_matrix(matrix)
+    a.sum_duplicates()
+    counts = np.diff(a.indptr)[s.col]
+    first = np.repeat(a.indptr[s.col], counts)
+    within = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts)
+    where = first + within
+    return (np.repeat(s.row, counts), a.indices[where], np.repeat(s.data, counts) * a.data[where],
+            np.repeat(s.col, counts))
 
 
 def _row_scale(matrix: sp.csr_matrix) -> np.ndarray:
@@ -190,15 +283,31 @@ def newton(system: System, x0: np.ndarray, settings: SolverSettings) -> tuple[np
             return x, history
         if lu is None:
             lu = _factorise(system.jacobian(x))
-        x_new, r_new, res = _line_search(system, x, r, lu.solve(-r), history[-1])
-        if not np.isfinite(res):
-            raise SolverError(f"solve diverged: residual {res!r}", history)
+        x_new, r_new, res, _ = _line_search(system, x, r, lu.solve(-r), history[-1])
+        _check_finite(res, history)
         if res > settings.chord_rate * history[-1]:
             lu = None  # slow: refactorise at the new iterate
-        if res >= history[-1] and lu is None and len(history) > 1 and history[-2] <= history[-1]:
-            raise SolverError(f"solve stalled at residual {res:.3e}", history + [res])
+        _check_falling(res, history, lu is None)
         x, r = x_new, r_new
         history.append(res)
+    return _finished(x, history, settings)
+
+
+def _check_finite(res: float, history: list):
+    """SolverError ("diverged") if the new scaled residual ``res`` is not finite."""
+    if not np.isfinite(res):
+        raise SolverError(f"solve diverged: residual {res!r}", history)
+
+
+def _check_falling(res: float, history: list, fresh: bool):
+    """SolverError ("stalled") if the residual ``res`` after a step with ``fresh`` factors did
+    not fall, nor did it at the step before."""
+    if res >= history[-1] and fresh and len(history) > 1 and history[-2] <= history[-1]:
+        raise SolverError(f"solve stalled at residual {res:.3e}", history + [res])
+
+
+def _finished(x: np.ndarray, history: list, settings: SolverSettings):
+    """(x, history) if the last residual meets the target, else SolverError (iteration limit)."""
     if history[-1] <= settings.residual_target:
         return x, history
     raise SolverError(f"solve did not reach the residual target {settings.residual_target:.1e} "
@@ -207,7 +316,8 @@ def newton(system: System, x0: np.ndarray, settings: SolverSettings) -> tuple[np
 
 
 def _line_search(system, x, r, dx, res0):
-    """Halve the step until the scaled residual falls (at most 6 halvings)."""
+    """Halve the step until the scaled residual falls (at most 6 halvings); returns the new
+    iterate, its residual vector and scaled residual, and the step taken (1 = Newton's)."""
     step = 1.0
     for _ in range(7):
         x_new = x + step * dx
@@ -216,7 +326,157 @@ def _line_search(system, x, r, dx, res0):
         if res < res0 or not np.isfinite(res0):
             break
         step *= 0.5
-    return x_new, r_new, res
+    return x_new, r_new, res, step
+
+
+# Newton-Krylov on a frozen factorisation (``newton_krylov``): each Newton correction by GMRES on
+# the current Jacobian to the relative residual (2-norm) eta = the scaled Newton residual itself,
+# clipped to [KRYLOV_NEWTON_RTOL_MIN, KRYLOV_NEWTON_RTOL_MAX]: the linear error eta |r| is then
+# of the order of the quadratic one and Newton's convergence stays quadratic (Dembo, Eisenstat
+# & Steihaug 1982; Eisenstat & Walker 1996: docs/references.md) ...
+KRYLOV_NEWTON_RTOL_MIN = 1e-8
+KRYLOV_NEWTON_RTOL_MAX = 1e-2
+# ... in at most this many iterations (then the factorisation is renewed at the current
+# Jacobian, and if GMRES fails with that too, the correction is solved exactly) ...
+KRYLOV_NEWTON_MAX_ITERATIONS = 25
+# ... and the factorisation is renewed at the next iterate once a solve takes more than this
+# (one regularised LU of the 6,200-cell orifice costs about 20 GMRES iterations).
+KRYLOV_NEWTON_REFACTOR_ITERATIONS = 15
+# A solve whose residual has not fallen tenfold over this many Newton steps is stalled (near a
+# fold of a coarse mesh's branch, damped steps crawl at a constant residual for 60 steps).
+KRYLOV_NEWTON_PROGRESS_STEPS = 12
+
+
+class FrozenFactors:
+    """The factorisation ``newton_krylov`` preconditions with, kept from solve to solve.
+
+    Attributes
+    ----------
+    preconditioner : object or None
+        ``flow2d.linear.preconditioner_of`` of an earlier Jacobian.
+    factorisations : int
+        Factorisations made so far.
+    krylov_iterations : list of int
+        GMRES iterations of each Newton correction.
+    stale : bool
+        Renew the factorisation at the next Jacobian (none yet, or the last correction took more
+        than KRYLOV_NEWTON_REFACTOR_ITERATIONS).
+    """
+
+    def __init__(self):
+        self.preconditioner = None
+        self.factorisations = 0
+        self.krylov_iterations: list[int] = []
+        self.stale = True
+
+    def renew(self, jac: sp.spmatrix):
+        """Factorise ``jac`` and precondition with it from now on."""
+        try:
+            self.preconditioner = preconditioner_of(jac)
+        except RuntimeError as err:  # singular factor
+            raise SolverError(f"linear solve failed: {err}") from err
+        self.factorisations += 1
+        self.stale = False
+
+
+def newton_krylov(system: System, x0: np.ndarray, settings: SolverSettings,
+                  factors: FrozenFactors) -> tuple[np.ndarray, list]:
+    """Damped inexact Newton: each correction by GMRES on the exact Jacobian, preconditioned by
+    the factorisation in ``factors`` (of an earlier Jacobian, possibly of an earlier solve;
+    renewed when GMRES needs many iterations), with ``newton``'s line search and stopping
+    rules (and one more: no tenfold fall in KRYLOV_NEWTON_PROGRESS_STEPS steps is a stall).
+    Returns the solution and the residual history; raises SolverError as ``newton`` does.
+    """
+    x, r = x0.copy(), system.residual(x0)
+    history = [system.norm(x, r)]
+    for _ in range(settings.max_iterations):
+        if history[-1] <= settings.residual_target:
+            return x, history
+        rtol = min(max(history[-1], KRYLOV_NEWTON_RTOL_MIN), KRYLOV_NEWTON_RTOL_MAX)
+        dx = _krylov_correction(system.pattern_jacobian(x), -r, rtol, factors,
+                                1.0 / system.row_scale)
+        x_new, r_new, res, step = _line_search(system, x, r, dx, history[-1])
+        _check_finite(res, history)
+        _check_falling(res, history, True)
+        if step < 1.0:   # far from the solution: the Jacobian changes fast from step to step
+            factors.stale = True
+        x, r = x_new, r_new
+        history.append(res)
+        if (len(history) > KRYLOV_NEWTON_PROGRESS_STEPS
+                and res > 0.1 * history[-1 - KRYLOV_NEWTON_PROGRESS_STEPS]):
+            raise SolverError(f"solve stalled at residual {res:.3e} (not a tenfold fall in "
+                              f"{KRYLOV_NEWTON_PROGRESS_STEPS} steps)", history)
+    return _finished(x, history, settings)
+
+
+def _krylov_correction(jac, rhs, rtol: float, factors: FrozenFactors,
+                       row_weights: np.ndarray) -> np.ndarray:
+    """dx with jac dx = rhs to the relative residual ``rtol`` (each row weighted by
+    ``row_weights``, as the Newton norm weighs it: the continuity rows count as much as the
+    momentum rows, whose force units would otherwise swamp them): GMRES preconditioned by
+    ``factors`` (renewed at ``jac`` first if stale, or once GMRES fails with the old ones); the
+    exact solve of ``_factorise`` if GMRES fails on fresh factors. Marks the factors stale
+    after a solve of more than KRYLOV_NEWTON_REFACTOR_ITERATIONS."""
+    fresh = factors.stale
+    if fresh:
+        factors.renew(jac)
+    dx, iterations, converged = preconditioned_solve(
+        jac, factors.preconditioner, rhs, rtol, KRYLOV_NEWTON_MAX_ITERATIONS, row_weights)
+    factors.krylov_iterations.append(iterations)
+    if not converged and not fresh:
+        factors.stale = True
+        return _krylov_correction(jac, rhs, rtol, factors, row_weights)
+    factors.stale = not converged or iterations > KRYLOV_NEWTON_REFACTOR_ITERATIONS
+    return _factorise(jac).solve(rhs) if not converged else dx
+
+
+class SteadySequence:
+    """Steady solves of one problem under changing boundary values (a sweep in the inlet flow),
+    sharing what they can: the assembled operators while only known face values change
+    (``System.with_known``) and, with ``settings.frozen_krylov``, the factorisation of
+    ``newton_krylov`` (``factors``); without it each solve is ``solve_steady``'s.
+
+    Parameters
+    ----------
+    settings : SolverSettings
+    """
+
+    def __init__(self, settings: SolverSettings = SolverSettings()):
+        self.settings = settings
+        self.factors = FrozenFactors()
+        self._last = None  # (problem, system)
+
+    def solve(self, problem: Problem, initial: FlowSolution | None = None) -> FlowSolution:
+        """The steady solution of ``problem`` from ``initial`` (rest if None); raises
+        SolverError as ``solve_steady`` does (and then forgets the factorisation, which may
+        belong to a diverging iterate)."""
+        if not self.settings.frozen_krylov:
+            return solve_steady(problem, self.settings, initial)
+        start = time.perf_counter()
+        layout = build_layout(problem.mesh, problem.conditions)
+        system = self._system(problem, layout)
+        x0 = (initial.state if initial is not None and initial.state is not None
+              else np.zeros(layout.n_unknowns))
+        try:
+            with single_threaded_blas():  # GMRES's vector work (see flow2d.linear)
+                x, history = newton_krylov(system, x0, self.settings, self.factors)
+        except SolverError:
+            self.factors.stale = True
+            raise
+        return solution_of(problem, layout, system, x, history, 0.0, time.perf_counter() - start)
+
+    def _system(self, problem: Problem, layout: Layout) -> System:
+        system = None
+        if self._last is not None:
+            last_problem, last_system = self._last
+            if (last_problem.mesh is problem.mesh and last_problem.fluid == problem.fluid
+                    and last_problem.source is problem.source):
+                system = last_system.with_known(layout)
+        if system is None:
+            zero = np.zeros(layout.n_unknowns)
+            system = System(assemble(layout, problem.fluid, problem.source), zero, zero)
+        self._last = (problem, system)
+        return system
 
 
 def solve_steady(problem: Problem, settings: SolverSettings = SolverSettings(),
