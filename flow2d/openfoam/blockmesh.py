@@ -1,4 +1,5 @@
-"""blockMeshDict of the orifice as a wedge: five blocks, named patches, flow2d's node lines.
+"""blockMeshDict of the orifice (or the annulus between chambers) as a wedge: five blocks, named
+patches, flow2d's node lines.
 
 OpenFOAM's x is flow2d's z (axial) and the wedge opens about the x axis: a meridional point
 (z, r) becomes (z, r cos(alpha/2), -r sin(alpha/2)) on the ``front`` patch and
@@ -43,6 +44,24 @@ PATCHES = {
     "front": ("wedge", tuple((b, "front") for b in BLOCKS)),
     "back": ("wedge", tuple((b, "back") for b in BLOCKS)),
 }
+# The annulus between chambers (flow2d.cases.buffer.annulus_chambers_case): the same z and r
+# block lines (-Lc, 0, L, L + Lc; 0, r_i, r_o), the spool r < r_i over 0 < z < L, the gap
+# r_i < r < r_o beside it; the chambers span the bore from the axis.
+ANNULUS_BLOCKS = {"upstream_core": (0, 0), "upstream_outer": (0, 1), "gap": (1, 1),
+                  "downstream_core": (2, 0), "downstream_outer": (2, 1)}
+ANNULUS_PATCHES = {
+    "inlet": ("patch", (("upstream_core", "z_min"), ("upstream_outer", "z_min"))),
+    "outlet": ("patch", (("downstream_core", "z_max"), ("downstream_outer", "z_max"))),
+    "moving_wall": ("wall", (("gap", "r_min"),)),
+    "wall": ("wall", (("upstream_core", "z_max"), ("downstream_core", "z_min"),
+                      ("upstream_outer", "r_max"), ("gap", "r_max"),
+                      ("downstream_outer", "r_max"))),
+    "axis": ("empty", (("upstream_core", "r_min"), ("downstream_core", "r_min"))),
+    "front": ("wedge", tuple((b, "front") for b in ANNULUS_BLOCKS)),
+    "back": ("wedge", tuple((b, "back") for b in ANNULUS_BLOCKS)),
+}
+LAYOUTS = {"orifice": (BLOCKS, PATCHES), "annulus": (ANNULUS_BLOCKS, ANNULUS_PATCHES)}
+"""Block layout name -> (blocks, patches): the orifice's and the annulus'."""
 GROWTH_RTOL = 1e-9  # consecutive cells whose growth ratios agree this well form one section
 # blockMesh's geometric division divides by (1 - ratio): a section whose ratio is 1 to round-off
 # is written as exactly uniform (1), which is what it is (a floating-point exception otherwise).
@@ -62,6 +81,8 @@ class WedgeMesh:
         The block lines, m.
     wedge_angle_deg : float
         Opening angle of the wedge, degrees.
+    layout : str
+        ``orifice`` (BLOCKS, PATCHES) or ``annulus`` (ANNULUS_BLOCKS, ANNULUS_PATCHES).
     """
 
     z_nodes_m: tuple
@@ -69,17 +90,28 @@ class WedgeMesh:
     z_block_m: tuple
     r_block_m: tuple
     wedge_angle_deg: float
+    layout: str = "orifice"
+
+    @property
+    def blocks(self) -> dict:
+        """Block name -> (lower z block line, lower r block line) of the layout."""
+        return LAYOUTS[self.layout][0]
+
+    @property
+    def patches(self) -> dict:
+        """Patch name -> (OpenFOAM type, its block faces) of the layout."""
+        return LAYOUTS[self.layout][1]
 
     def block_nodes(self, block: str) -> tuple[np.ndarray, np.ndarray]:
         """The z and r node lines of one block (its ends included), m."""
-        iz, ir = BLOCKS[block]
+        iz, ir = self.blocks[block]
         return (_between(self.z_nodes_m, self.z_block_m[iz], self.z_block_m[iz + 1]),
                 _between(self.r_nodes_m, self.r_block_m[ir], self.r_block_m[ir + 1]))
 
     @property
     def cells(self) -> int:
         """Cells of the wedge (one layer in the azimuth)."""
-        return sum((len(z) - 1) * (len(r) - 1) for z, r in map(self.block_nodes, BLOCKS))
+        return sum((len(z) - 1) * (len(r) - 1) for z, r in map(self.block_nodes, self.blocks))
 
 
 def _between(nodes, start_m: float, end_m: float) -> np.ndarray:
@@ -123,7 +155,7 @@ def _vertices(mesh: WedgeMesh) -> tuple[list[tuple], dict]:
     for iz, z in enumerate(mesh.z_block_m):
         for ir, r in enumerate(mesh.r_block_m):
             for side, sign in (("front", -1.0), ("back", 1.0)):
-                if ir == 0 and side == "back":
+                if r == 0.0 and side == "back":
                     index[iz, ir, side] = index[iz, ir, "front"]
                     continue
                 index[iz, ir, side] = len(points)
@@ -131,8 +163,8 @@ def _vertices(mesh: WedgeMesh) -> tuple[list[tuple], dict]:
     return points, index
 
 
-def _hex(block: str, index: dict) -> tuple[int, ...]:
-    iz, ir = BLOCKS[block]
+def _hex(block: str, index: dict, blocks: dict) -> tuple[int, ...]:
+    iz, ir = blocks[block]
     corners = ((iz, ir), (iz + 1, ir), (iz + 1, ir + 1), (iz, ir + 1))
     return tuple(index[z, r, side] for side in ("front", "back") for z, r in corners)
 
@@ -148,15 +180,15 @@ def _grading_text(nodes_m: np.ndarray) -> str:
 def block_entries(mesh: WedgeMesh) -> dict:
     """The blockMeshDict entries (``vertices``, ``blocks``, ``boundary``) of the wedge mesh."""
     points, index = _vertices(mesh)
-    hexes = {b: _hex(b, index) for b in BLOCKS}
+    hexes = {b: _hex(b, index, mesh.blocks) for b in mesh.blocks}
     blocks = []
-    for name in BLOCKS:
+    for name in mesh.blocks:
         z, r = mesh.block_nodes(name)
         blocks.append(f"hex {_seq(hexes[name])} {name} ({len(z) - 1} {len(r) - 1} 1) "
                       f"simpleGrading ({_grading_text(z)} {_grading_text(r)} 1)")
     boundary = {name: {"type": kind, "faces": [tuple(hexes[b][k] for k in HEX_FACES[face])
                                                 for b, face in faces]}
-                for name, (kind, faces) in PATCHES.items()}
+                for name, (kind, faces) in mesh.patches.items()}
     return {"scale": 1, "vertices": points, "blocks": ListLines(blocks), "edges": (),
             "boundary": ListLines(_patch_text(name, spec) for name, spec in boundary.items()),
             "mergePatchPairs": ()}

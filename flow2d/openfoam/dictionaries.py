@@ -122,10 +122,11 @@ def inlet_face_velocities_m_s(case: OrificeWedgeCase) -> list[float]:
     return [2.0 * u * (1.0 - (r0 * r0 + r1 * r1) / (2.0 * rc2)) for r0, r1 in zip(r, r[1:])]
 
 
-def _boundary(specific: dict) -> dict:
-    """boundaryField: the wedge and empty patches from their type, the rest from ``specific``."""
+def boundary_field(specific: dict, patches: dict = PATCHES) -> dict:
+    """boundaryField: the wedge and empty patches of ``patches`` (the orifice's by default) from
+    their type, the rest from ``specific``."""
     out = {}
-    for name, (kind, _) in PATCHES.items():
+    for name, (kind, _) in patches.items():
         out[name] = {"type": kind} if kind in ("wedge", "empty") else specific[name]
     return out
 
@@ -138,14 +139,14 @@ def velocity_field(case: OrificeWedgeCase) -> dict:
               {"type": "inletOutlet", "inletValue": "uniform (0 0 0)", "value": "uniform (0 0 0)"})
     walls = {"type": "noSlip"}
     return {"dimensions": "[0 1 -1 0 0 0 0]", "internalField": "uniform (0 0 0)",
-            "boundaryField": _boundary({"inlet": inlet, "outlet": outlet,
+            "boundaryField": boundary_field({"inlet": inlet, "outlet": outlet,
                                                    "hole_wall": walls, "wall": walls})}
 
 
 def pressure_field(case: OrificeWedgeCase) -> dict:
     zero_gradient = {"type": "zeroGradient"}
     return {"dimensions": "[0 2 -2 0 0 0 0]", "internalField": "uniform 0",
-            "boundaryField": _boundary({
+            "boundaryField": boundary_field({
                 "inlet": zero_gradient, "outlet": {"type": "fixedValue", "value": "uniform 0"},
                 "hole_wall": zero_gradient, "wall": zero_gradient})}
 
@@ -165,7 +166,7 @@ def turbulence_fields(case: OrificeWedgeCase) -> dict[str, dict]:
     for name, value, wall, dims in (("k", k, "kqRWallFunction", "[0 2 -2 0 0 0 0]"),
                                     ("omega", omega, "omegaWallFunction", "[0 0 -1 0 0 0 0]")):
         uniform = f"uniform {value!r}"
-        boundary = _boundary({
+        boundary = boundary_field({
             "inlet": {"type": "fixedValue", "value": uniform},
             "outlet": {"type": "inletOutlet", "inletValue": uniform, "value": uniform},
             "hole_wall": {"type": wall, "value": uniform},
@@ -174,7 +175,7 @@ def turbulence_fields(case: OrificeWedgeCase) -> dict[str, dict]:
     calculated = {"type": "calculated", "value": "uniform 0"}
     wall_nut = {"type": NUT_WALL_FUNCTION, "value": "uniform 0"}
     fields["nut"] = {"dimensions": "[0 2 -1 0 0 0 0]", "internalField": "uniform 0",
-                     "boundaryField": _boundary({
+                     "boundaryField": boundary_field({
                          "inlet": calculated, "outlet": calculated, "hole_wall": wall_nut,
                          "wall": wall_nut})}
     return fields
