@@ -3,7 +3,7 @@
 The geometry and the meridional mesh are flow2d's own
 (``flow2d.cases.buffer.annulus_chambers_case``): the spool r < r_i over 0 < z < L in its bore
 r_o, chambers spanning the bore from the axis, ``ANNULUS_CHAMBER_LENGTH_IN_GAPS`` gap widths
-long, either side; square cells of gap/n at the gap's corners (n cells across the gap). The
+long, either side (the downstream one optionally lengthened, ``downstream_bore_radii``); square cells of gap/n at the gap's corners (n cells across the gap). The
 meridional plane is revolved into a 5-degree wedge (blockmesh ``annulus`` layout). Patches:
 ``inlet`` (z = -Lc, the developed pipe profile of the bore, each face the exact mean of
 2 U (1 - r^2 / r_o^2)), ``outlet`` (z = L + Lc, p = 0), ``moving_wall`` (the spool's side,
@@ -51,7 +51,15 @@ ANNULUS_MAX_ITERATIONS = 8000
 UPSTREAM_PLANES = (0.9, 0.5)
 """Planes of the upstream pressure line, in chamber lengths before the gap (z = -f Lc)."""
 DOWNSTREAM_PLANES = (0.5, 0.9)
-"""Planes of the downstream pressure line, in chamber lengths after the gap (z = L + f Lc)."""
+"""Planes of the downstream pressure line, in downstream chamber lengths after the gap
+(z = L + f Ld)."""
+RECOVERY_CHAMBER_IN_BORE_RADII = 20.0
+"""Downstream chamber length (``downstream_bore_radii``) of the stored runs, in bore radii:
+the annular jet leaves a recirculation behind the spool's end face (radius r_i) and the
+pressure recovers over several r_i; with flow2d's 40 gaps (3-13 r_o at the landing's wide gaps)
+the pressure line's planes lay inside that recovery (t = 70.6 ms: the line's ΔP 30 % above the
+inlet-outlet one)."""
+MAX_EXTENSION_CELL_IN_BORE_RADII = 0.25
 FLUX_RTOL = 1e-6
 
 
@@ -64,7 +72,9 @@ class AnnulusWedgeCase:
     inner_radius_m, outer_radius_m, length_m : float
         The spool guide r_i, the bore r_o and the gap's length L, m.
     chamber_length_m : float
-        Lc of each chamber (radius r_o), m.
+        Lc of the upstream chamber (radius r_o), m.
+    downstream_length_m : float
+        Ld of the downstream chamber (flow2d's Lc, or longer), m.
     flow_rate_m3_s : float
         Q through the whole annulus, m^3/s (> 0).
     inner_wall_speed_m_s : float
@@ -84,6 +94,7 @@ class AnnulusWedgeCase:
     outer_radius_m: float
     length_m: float
     chamber_length_m: float
+    downstream_length_m: float
     flow_rate_m3_s: float
     inner_wall_speed_m_s: float
     viscosity_Pa_s: float
@@ -126,11 +137,15 @@ def annulus_wedge_case(geometry: PassageGeometry, flow_rate_m3_s: float, *,
                        turbulence: Turbulence | str = Turbulence.LAMINAR,
                        wedge_angle_deg: float = DEFAULT_WEDGE_ANGLE_deg,
                        max_iterations: int = ANNULUS_MAX_ITERATIONS,
-                       resistance_tolerance: float = DEFAULT_RESISTANCE_TOLERANCE
-                       ) -> AnnulusWedgeCase:
+                       resistance_tolerance: float = DEFAULT_RESISTANCE_TOLERANCE,
+                       downstream_bore_radii: float | None = None) -> AnnulusWedgeCase:
     """The wedge case of flow2d's annulus between chambers for ``geometry`` (an annulus
     ``PassageGeometry``: r_i, r_o, L, wall speed) at ``flow_rate_m3_s`` (> 0), on flow2d's mesh
-    at ``refine`` (or ``cells_across``); a ``CaseError`` names a bad parameter."""
+    at ``refine`` (or ``cells_across``); a ``CaseError`` names a bad parameter.
+
+    ``downstream_bore_radii``: the downstream chamber lengthened to this many bore radii (its
+    cells continue flow2d's growth up to MAX_EXTENSION_CELL_IN_BORE_RADII r_o); None keeps
+    flow2d's (the matched mesh)."""
     if not geometry.is_annulus:
         raise CaseError(f"annulus_wedge_case needs the annulus, got passage {geometry.name!r}")
     if not flow_rate_m3_s > 0.0:
@@ -154,12 +169,31 @@ def annulus_wedge_case(geometry: PassageGeometry, flow_rate_m3_s: float, *,
     ri, ro, length, lc = (p["inner_radius_m"], p["outer_radius_m"], p["length_m"],
                           p["chamber_length_m"])
     mesh = flow2d_case.problem.mesh
-    wedge = WedgeMesh(tuple(map(float, mesh.z_nodes_m)), tuple(map(float, mesh.r_nodes_m)),
-                      (-lc, 0.0, length, length + lc), (0.0, ri, ro), angle, "annulus")
-    return AnnulusWedgeCase(ri, ro, length, lc, float(flow_rate_m3_s),
+    z_nodes = tuple(map(float, mesh.z_nodes_m))
+    downstream = lc
+    if downstream_bore_radii is not None:
+        downstream = max(lc, float(downstream_bore_radii) * ro)
+        z_nodes = _extended(z_nodes, length + downstream, MAX_EXTENSION_CELL_IN_BORE_RADII * ro)
+    wedge = WedgeMesh(z_nodes, tuple(map(float, mesh.r_nodes_m)),
+                      (-lc, 0.0, length, length + downstream), (0.0, ri, ro), angle, "annulus")
+    return AnnulusWedgeCase(ri, ro, length, lc, downstream, float(flow_rate_m3_s),
                             float(geometry.wall_speed_m_s), float(viscosity_Pa_s),
                             float(density_kg_m3), int(p["cells_across"]), wedge, model,
                             max_iterations, float(resistance_tolerance))
+
+
+def _extended(nodes: tuple, end_m: float, max_cell_m: float) -> tuple:
+    """``nodes`` continued to ``end_m``: each cell the last growth ratio times the one before,
+    at most ``max_cell_m``, the last ones stretched evenly to end exactly at ``end_m``."""
+    z = list(nodes)
+    growth = max(1.0, (z[-1] - z[-2]) / (z[-2] - z[-3]))
+    size = z[-1] - z[-2]
+    while z[-1] < end_m:
+        size = min(size * growth, max_cell_m)
+        z.append(z[-1] + size)
+    start = len(nodes) - 1
+    scale = (end_m - z[start]) / (z[-1] - z[start])
+    return tuple(z[:start + 1]) + tuple(z[start] + scale * (x - z[start]) for x in z[start + 1:])
 
 
 def _fields(case: AnnulusWedgeCase) -> dict[str, tuple[str, dict]]:
@@ -354,9 +388,9 @@ def section_mean_pressure_Pa(case: AnnulusWedgeCase, field: dict,
 def passage_drop_Pa(case: AnnulusWedgeCase, field: dict) -> float:
     """The chambers' mean-pressure lines through UPSTREAM_PLANES and DOWNSTREAM_PLANES,
     extrapolated to the gap's ends: p_up(0) - p_down(L), Pa."""
-    lc, length = case.chamber_length_m, case.length_m
+    lc, ld, length = case.chamber_length_m, case.downstream_length_m, case.length_m
     up = [section_mean_pressure_Pa(case, field, -f * lc) for f in UPSTREAM_PLANES]
-    down = [section_mean_pressure_Pa(case, field, length + f * lc) for f in DOWNSTREAM_PLANES]
+    down = [section_mean_pressure_Pa(case, field, length + f * ld) for f in DOWNSTREAM_PLANES]
     return _line_at(up, 0.0) - _line_at(down, length)
 
 

@@ -1,5 +1,6 @@
-"""ΔP along the stroke as checks: the physical model's orifice law against CFD at the lumped
-model's own flows (gating within STROKE_TOLERANCE), the paper's laminar law's error shown."""
+"""ΔP along the stroke as checks: the physical model's orifice law (and its annulus law)
+against CFD at the lumped model's own flows (gating within STROKE_TOLERANCE), the paper's
+laminar law's error shown."""
 from __future__ import annotations
 
 from lumped.passages import LDM_LENGTH_OVER_DIAMETER_RANGE
@@ -11,8 +12,19 @@ STROKE_TOLERANCE = 0.10
 CFD_SOURCE = {"flow2d": "flow2d steady laminar CFD at the instant's flow",
               "openfoam": "stored OpenFOAM k-omega SST points, interpolated in ln Re",
               "held": "the last stored OpenFOAM point's C_d ratio, held beyond it",
-              "transition": "between flow2d's reach and the first OpenFOAM point (interpolated)"}
+              "transition": "between flow2d's reach and the first OpenFOAM point (interpolated)",
+              "annulus_laminar": "stored OpenFOAM laminar run of the annulus at the instant",
+              "annulus_sst": "stored OpenFOAM k-omega SST run of the annulus at the instant",
+              "annulus_transition": "stored OpenFOAM k-omega SST run of the annulus at the "
+                                    "instant, laminar-equivalent Re* < 2000 (transitional)"}
 GATING_SOURCES = ("flow2d", "openfoam", "held")
+ANNULUS_GATING_SOURCES = ("annulus_laminar", "annulus_sst")
+ANNULUS_GATING_AREA_RATIO = 0.05
+"""The annulus law's entrance and exit losses (K_in = 0.5, K_out = 1.0, Crane TP-410) are those
+of a gap between chambers much larger than it. Between the bore's chambers the gap takes the
+fraction s of the chamber's area, and the sudden expansion's loss is Borda-Carnot's (1 - s)^2
+(K_out 0.90 at s = 0.05, 0.25 at s = 0.5): the law is checked (gating) where s <= this, shown
+beyond it as a limit of its validity."""
 
 
 def checks(result: StrokeResult) -> tuple[Check, ...]:
@@ -24,8 +36,39 @@ def checks(result: StrokeResult) -> tuple[Check, ...]:
     for point in result.points:
         if point.source == "none":
             continue
-        out.extend(point_checks(point))
+        out.extend(annulus_point_checks(point) if point.passage == "annulus"
+                   else point_checks(point))
     return tuple(out)
+
+
+def annulus_point_checks(point: StrokePoint) -> list[Check]:
+    """The annulus law's check gates where the stored run settled, is laminar or turbulent (not
+    transitional) and the gap's area ratio is at most ANNULUS_GATING_AREA_RATIO; otherwise it
+    is shown with the reason. The paper's exact laminar annulus is shown only."""
+    tag = f"annulus_t{1e3 * point.time_s:.3f}ms"
+    where = (f"t = {point.time_s:.5f} s, stroke {point.stroke_m:.4f} m, gap Re = "
+             f"{point.reynolds:.4g}, L/D_h = {point.length_over_diameter:.3g}, gap/bore area "
+             f"{point.area_ratio:.3f}; CFD: {point.source}")
+    reasons = []
+    if point.area_ratio > ANNULUS_GATING_AREA_RATIO:
+        reasons.append(f"gap/bore area {point.area_ratio:.3f} > {ANNULUS_GATING_AREA_RATIO:g}: "
+                       "the law's K_in + K_out = 1.5 of a gap between large chambers does not "
+                       "hold (Borda-Carnot exit loss (1 - s)^2)")
+    if point.source not in ANNULUS_GATING_SOURCES:
+        reasons.append("transitional Re: neither the steady laminar solve (it diverges) nor "
+                       "SST (fully turbulent) is a reference")
+    if not point.converged:
+        reasons.append("the run did not settle")
+    note = where + ("; non-gating: " + "; ".join(reasons) if reasons else "")
+    return [
+        make_check(f"stroke_dp_physical_{tag}", "ΔP_CFD / ΔP_gap law, annulus",
+                   point.ratio_physical, 1.0, CFD_SOURCE[point.source], STROKE_TOLERANCE,
+                   note=note, gating=not reasons),
+        make_check(f"stroke_dp_laminar_{tag}", "ΔP_CFD / ΔP_laminar annulus, annulus",
+                   point.ratio_laminar, 1.0, CFD_SOURCE[point.source], STROKE_TOLERANCE,
+                   note=where + " (the paper's exact laminar annulus with Couette drag)",
+                   gating=False),
+    ]
 
 
 def within_correlation_range(point: StrokePoint) -> bool:

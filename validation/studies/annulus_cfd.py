@@ -26,8 +26,9 @@ from flow2d.cases.buffer import ANNULUS_CHAMBER_LENGTH_IN_GAPS, passage_geometry
 from flow2d.convergence import GCIResult, cell_size_m, grid_convergence_index
 from flow2d.errors import CaseError
 from flow2d.openfoam import Turbulence, find_openfoam
-from flow2d.openfoam.annulus import (DOWNSTREAM_PLANES, UPSTREAM_PLANES, annulus_wedge_case,
-                                     run_annulus_case, write_annulus_case)
+from flow2d.openfoam.annulus import (DOWNSTREAM_PLANES, RECOVERY_CHAMBER_IN_BORE_RADII,
+                                     UPSTREAM_PLANES, annulus_wedge_case, run_annulus_case,
+                                     write_annulus_case)
 from flow2d.openfoam.case import (DEFAULT_RESISTANCE_TOLERANCE, DEFAULT_WEDGE_ANGLE_deg,
                                   INLET_MIXING_LENGTH_PER_DIAMETER, INLET_TURBULENCE_INTENSITY)
 from flow2d.openfoam.dictionaries import NUT_WALL_FUNCTION
@@ -141,12 +142,13 @@ def settings(turbulence: str) -> dict:
                f"k-omega SST, {NUT_WALL_FUNCTION}, linearUpwind"),
            "mesh": "flow2d.cases.buffer.annulus_chambers_case node lines (square cells of "
                    "gap/n at the gap's corners), blockMesh layout 'annulus'",
-           "chambers": f"radius r_o (the bore), length {ANNULUS_CHAMBER_LENGTH_IN_GAPS:g} gaps",
+           "chambers": f"radius r_o (the bore); upstream {ANNULUS_CHAMBER_LENGTH_IN_GAPS:g} "
+                       f"gaps, downstream {RECOVERY_CHAMBER_IN_BORE_RADII:g} bore radii",
            "inlet_profile": "developed pipe profile of the bore",
            "wedge_angle_deg": DEFAULT_WEDGE_ANGLE_deg,
            "resistance_tolerance": DEFAULT_RESISTANCE_TOLERANCE,
            "passage_drop": f"chamber mean-pressure lines through z = -{UPSTREAM_PLANES} Lc and "
-                           f"L + {DOWNSTREAM_PLANES} Lc extrapolated to z = 0 and L"}
+                           f"L + {DOWNSTREAM_PLANES} Ld extrapolated to z = 0 and L"}
     if turbulence != "laminar":
         out.update(inlet_turbulence_intensity=INLET_TURBULENCE_INTENSITY,
                    inlet_mixing_length_per_bore_diameter=INLET_MIXING_LENGTH_PER_DIAMETER)
@@ -169,7 +171,8 @@ def run_point(buffer, row, cells_across: int = POINT_CELLS_ACROSS, install=None,
     reynolds = geometry.reynolds(q, mu, rho)
     model = regime(reynolds)
     case = annulus_wedge_case(geometry, q, viscosity_Pa_s=mu, density_kg_m3=rho,
-                              cells_across=cells_across, turbulence=model)
+                              cells_across=cells_across, turbulence=model,
+                              downstream_bore_radii=RECOVERY_CHAMBER_IN_BORE_RADII)
     with tempfile.TemporaryDirectory(prefix="hpbuffer-annulus-") as scratch:
         folder = write_annulus_case(case, Path(scratch) / "case")
         result = run_annulus_case(case, folder, install)
@@ -248,3 +251,9 @@ def mesh_study_gci(points: tuple[AnnulusPoint, ...]) -> GCIResult:
     area = ordered[0].length_m * (ordered[0].outer_radius_m - ordered[0].inner_radius_m)
     return grid_convergence_index([cell_size_m(area, p.cells) for p in ordered],
                                   [p.dp_passage_Pa for p in ordered])
+
+
+RERUN_RELATIVE_TOLERANCE = 2e-3
+"""How closely a re-run of a stored point gives its stored ΔP: the runs stop once ΔP/Q has
+settled to 1e-4 over the last 10 % of the iterations, at an iteration that depends on the wall
+clock (the monitors are polled), as the hole RANS points (validation.calibration.rans)."""

@@ -18,9 +18,15 @@ carrying flow:
   interpolation (flagged ``transition``), and beyond the last RANS point the ratio is held
   (flagged ``held``).
 
-The annulus is not compared: along the compression it runs at Re 50-1e4 and flow2d's steady
-solve of the gap reaches Re 10 (no RANS case of the gap exists). The one-way valve is closed
-during compression.
+The annulus (Re 48-1e4 along the compression; flow2d's steady solve of the gap between chambers
+stops at Re 27, ``flow2d.cases.buffer.ANNULUS_MAX_CFD_REYNOLDS``): the stored OpenFOAM runs of
+data/annulus_stroke.json (:mod:`validation.studies.annulus_cfd`, one per instant at the
+instant's own gap, wall speed and lumped flow; laminar to gap Re 1000, k-omega SST above,
+``annulus_transition`` where the laminar-equivalent Re* is below 2000), against the physical
+model's gap law (exact laminar annulus with Couette drag joined to Churchill's friction, K_in +
+K_out = 1.5) and the paper's exact laminar annulus. A stored point whose flow or gap no longer
+matches the landing is left out (named in ``missing``). The one-way valve is closed during
+compression.
 
 Pictures (:func:`pictures`): the pressure field of a spool hole at flow2d's laminar reach (the
 instant the landing's spool holes pass it) and the stored RANS field of an inner-cylinder hole at
@@ -41,10 +47,14 @@ from flow2d.cases.buffer import (MAX_CFD_REYNOLDS, flow_for_reynolds, passage_ge
 from lumped.calibration import load_calibration
 from lumped.datafile import DATA_DIR, read_toml
 from lumped.discharge import PassageTable, hole_correction
-from lumped.passages import (hagen_poiseuille_kernel, law_discharge_coefficient,
-                             orifice_pressure_drop_kernel)
+from lumped.errors import ParameterError
+from lumped.passages import (PIPE_LAMINAR_FRICTION_CONSTANT, annulus_conductance_kernel,
+                             annulus_laminar_friction_constant, annulus_pressure_drop_parts_kernel,
+                             couette_flow_rate_kernel, hagen_poiseuille_kernel,
+                             law_discharge_coefficient, orifice_pressure_drop_kernel)
 
 from validation.calibration.factors import history_row
+from validation.studies import annulus_cfd
 
 PHYSICAL_CALIBRATION = DATA_DIR / "calibration_physical.toml"
 INSTANT_FRACTIONS = (0.002, 0.03, 0.25, 0.5, 0.75, 0.9, 0.97, 1.0)
@@ -74,7 +84,12 @@ class StrokePoint:
         the last RANS point), or ``none``.
     dp_cfd_Pa, dp_physical_Pa, dp_laminar_Pa : float
     length_over_diameter : float
-        L/d of the hole (the orifice law's correlation is quoted for 2-10).
+        L/d of the hole (the orifice law's correlation is quoted for 2-10); L/D_h of the
+        annulus.
+    area_ratio : float
+        The annulus only: gap area over the bore's chamber area (NaN for holes).
+    converged : bool
+        Whether the CFD run settled (stored annulus runs; True for the holes' sources).
     """
     time_s: float
     stroke_m: float
@@ -86,6 +101,8 @@ class StrokePoint:
     dp_physical_Pa: float
     dp_laminar_Pa: float
     length_over_diameter: float
+    area_ratio: float = math.nan
+    converged: bool = True
 
     @property
     def ratio_physical(self) -> float:
@@ -107,8 +124,8 @@ class Picture:
 
 @dataclass(frozen=True)
 class StrokeResult:
-    """The points, the instants, the landing's t_max and force peak, the table's file and the
-    pictures."""
+    """The points, the instants, the landing's t_max and force peak, the table's file, the
+    pictures and the stored annulus study (``annulus_cfd.AnnulusStudy``, its mesh studies)."""
     points: tuple[StrokePoint, ...]
     instants_s: tuple[float, ...]
     t_stroke_max_s: float
@@ -118,6 +135,7 @@ class StrokeResult:
     landing: object = None
     missing: tuple[str, ...] = ()
     pictures: tuple[Picture, ...] = ()
+    annulus_study: object = None
 
 
 def instants(metrics) -> tuple[float, ...]:
@@ -188,7 +206,7 @@ def hole_point(buffer, passage: str, row, tables, limits) -> StrokePoint | None:
 
 
 def run(buffer=None, calibration_path: str | Path = PHYSICAL_CALIBRATION,
-        landing=None) -> StrokeResult:
+        landing=None, annulus_path: str | Path = annulus_cfd.STUDY_FILE) -> StrokeResult:
     """The comparison along the 3 m/s landing of the physical model (module docstring)."""
     buffer = buffer or lumped.load_buffer(DATA_DIR / "buffer_physical.toml")
     landing = landing or lumped.simulate(buffer, v0=buffer.vehicle.landing_speed_m_s)
@@ -199,6 +217,7 @@ def run(buffer=None, calibration_path: str | Path = PHYSICAL_CALIBRATION,
                             (f"{path} is missing: run hpbuffer calibrate --model physical",))
     tables, limits = cfd_tables(path), rans_range(path)
     times = instants(landing.metrics)
+    study, missing = _annulus_study(annulus_path)
     points = []
     for t in times:
         row = history_row(landing.history, t)
@@ -206,10 +225,52 @@ def run(buffer=None, calibration_path: str | Path = PHYSICAL_CALIBRATION,
             point = hole_point(buffer, passage, row, tables, limits)
             if point is not None:
                 points.append(point)
-    shown, missing = pictures(buffer, landing)
+        if study is not None:
+            point = annulus_point(buffer, row, study, t)
+            if point is None:
+                missing.append(f"{annulus_path}: no stored annulus run matches the landing at "
+                               f"t = {t:.5f} s: run benchmarks/annulus_stroke_study.py")
+            else:
+                points.append(point)
+    shown, pictures_missing = pictures(buffer, landing)
     return StrokeResult(tuple(points), times, landing.metrics.t_stroke_max_s,
-                        landing.metrics.t_force_max_s, str(path), limits, landing, missing,
-                        shown)
+                        landing.metrics.t_force_max_s, str(path), limits, landing,
+                        tuple(missing) + pictures_missing, shown, study)
+
+
+def _annulus_study(path: Path):
+    """The stored annulus study and the list of what is missing (its absence)."""
+    try:
+        return annulus_cfd.load_study(path), []
+    except ParameterError as error:
+        return None, [str(error)]
+
+
+def annulus_point(buffer, row, study, time_s: float) -> StrokePoint | None:
+    """The annulus at one instant: the stored OpenFOAM run (None when none matches the row)."""
+    stored = study.point_at(time_s)
+    if stored is None or not stored.matches(row):
+        return None
+    mu, rho = buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3
+    q, ri, ro = stored.flow_rate_m3_s, stored.inner_radius_m, stored.outer_radius_m
+    length, u = stored.length_m, stored.wall_speed_m_s
+    physical = annulus_pressure_drop_parts_kernel(q, ri, ro, length, rho, mu, u)[0]
+    laminar = (q - couette_flow_rate_kernel(ri, ro, u)) / annulus_conductance_kernel(
+        ri, ro, length, mu)
+    return StrokePoint(float(row["time_s"]), float(row["stroke_m"]), "annulus", q,
+                       stored.reynolds, annulus_source(stored), stored.dp_passage_Pa, physical,
+                       laminar, length / (2.0 * (ro - ri)), stored.area_ratio, stored.converged)
+
+
+def annulus_source(point) -> str:
+    """``annulus_laminar``, ``annulus_sst`` or ``annulus_transition`` (an SST run whose
+    laminar-equivalent Re* is below TRANSITION_EQUIVALENT_REYNOLDS)."""
+    if point.turbulence == "laminar":
+        return "annulus_laminar"
+    equivalent = point.reynolds * PIPE_LAMINAR_FRICTION_CONSTANT / (
+        annulus_laminar_friction_constant(point.inner_radius_m, point.outer_radius_m))
+    return ("annulus_transition" if equivalent < annulus_cfd.TRANSITION_EQUIVALENT_REYNOLDS
+            else "annulus_sst")
 
 
 LAMINAR_PICTURE_PASSAGE = "spool_holes"

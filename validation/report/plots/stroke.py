@@ -16,14 +16,17 @@ from flow2d.output import wall_segments  # noqa: E402
 
 from validation.report.plots.charts import save  # noqa: E402
 
-MARKERS = {"flow2d": "o", "openfoam": "s", "held": "D", "transition": "x"}
+MARKERS = {"flow2d": "o", "openfoam": "s", "held": "D", "transition": "x",
+           "annulus_laminar": "^", "annulus_sst": "v", "annulus_transition": "+"}
 
 
 def ratio_along_stroke(frame, tolerance: float, path: Path) -> Path:
     """ΔP_CFD / ΔP_lumped of each passage against time, both laws, the gating band shaded."""
     fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.0), sharey=False)
-    for ax, column, title in ((axes[0], "ratio_physical", "physical model's orifice law"),
-                              (axes[1], "ratio_laminar", "paper's laminar law (Hagen-Poiseuille)")):
+    for ax, column, title in ((axes[0], "ratio_physical",
+                               "physical model's orifice law (annulus: its gap law)"),
+                              (axes[1], "ratio_laminar", "paper's laminar law (Hagen-Poiseuille; "
+                               "annulus: exact laminar with Couette drag)")):
         for passage, rows in frame.groupby("passage"):
             line, = ax.plot(rows["time_s"] * 1e3, rows[column], "-", lw=1, label=passage)
             for source, part in rows.groupby("source"):
@@ -37,8 +40,8 @@ def ratio_along_stroke(frame, tolerance: float, path: Path) -> Path:
         ax.set_yscale("log" if column == "ratio_laminar" else "linear")
         ax.set_title(title, fontsize=10)
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].legend(fontsize=8, title="o flow2d  s OpenFOAM  D held  x transition",
-                   title_fontsize=7)
+    axes[0].legend(fontsize=8, title="o flow2d  s OpenFOAM  D held  x transition\n"
+                   "annulus (OpenFOAM): ^ laminar  v SST  + transitional", title_fontsize=7)
     fig.suptitle("CFD against the lumped laws along the 3 m/s compression (physical model)")
     return save(fig, path)
 

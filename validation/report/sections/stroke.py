@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import pandas as pd
 
-from validation.checks.stroke import STROKE_TOLERANCE
+from validation.checks.stroke import ANNULUS_GATING_AREA_RATIO, STROKE_TOLERANCE
 from validation.report.model import Figure, Section, Table
 from validation.report.plots.stroke import hole_fields, ratio_along_stroke
+from validation.studies.annulus_cfd import mesh_study_gci
 from validation.studies.stroke import StrokeResult
 
 TITLE = "ΔP along the stroke: CFD against the lumped laws where the flow is"
@@ -40,8 +41,9 @@ def section(ctx, outcomes) -> Section:
             "an inner-cylinder hole at the force peak (stored RANS), relative to the outlet. "
             "The 54 MPa picture of section cfd54 is the hydrostatic consistency check: at "
             "maximum compression the flows vanish and the field is uniform."))
-    worst = table.loc[(table["ratio_physical"] - 1).abs().idxmax()]
-    laminar_worst = table.loc[(table["ratio_laminar"] - 1).abs().idxmax()]
+    holes = table[table["passage"] != "annulus"]
+    worst = holes.loc[(holes["ratio_physical"] - 1).abs().idxmax()]
+    laminar_worst = holes.loc[(holes["ratio_laminar"] - 1).abs().idxmax()]
     paragraphs = (
         f"At {len(r.instants_s)} instants from touchdown to the maximum compression "
         f"(t_max = {r.t_stroke_max_s:.4f} s, the force peak at {r.t_force_max_s:.4f} s), each "
@@ -57,9 +59,48 @@ def section(ctx, outcomes) -> Section:
         f"{worst['source']}); of the laminar law: ΔP_CFD / ΔP_HP = "
         f"{laminar_worst['ratio_laminar']:.3g} ({laminar_worst['passage']}, Re "
         f"{laminar_worst['reynolds']:.3g}).",
-        "Not compared: the annulus (Re 50-1e4 along the compression; flow2d's steady solve of "
-        "the gap reaches Re 10 and no RANS case of the gap exists) and the one-way valve "
-        "(closed during compression).")
+        *annulus_paragraphs(r, table),
+        "Not compared: the one-way valve (closed during compression).")
     return Section("stroke", TITLE, own.checks,
                    (Table("stroke_dp", "Each hole set along the compression: CFD and both "
                           "lumped laws", table),), tuple(figures), paragraphs, r.missing)
+
+
+def annulus_paragraphs(r: StrokeResult, table: pd.DataFrame) -> tuple[str, ...]:
+    """What the annulus rows show: the ratios, where the law is checked and why not elsewhere,
+    and the mesh studies of the stored runs."""
+    rows = table[table["passage"] == "annulus"]
+    if rows.empty:
+        return ("The annulus: no stored OpenFOAM run matches the landing (see missing).",)
+    ratios = ", ".join(f"{t * 1e3:.1f} ms {x:.3f}" for t, x in
+                       zip(rows["time_s"], rows["ratio_physical"]))
+    text = [
+        "The annulus (Re 48-1e4 along the compression, beyond flow2d's steady reach of Re 27 "
+        "for the gap between chambers): stored OpenFOAM runs at each instant's own gap (bore "
+        "from the taper, guide, length l_h0 + x_h), spool speed (moving inner wall) and lumped "
+        "flow, between chambers spanning the bore, laminar to gap Re 1000 and k-omega SST "
+        "above (data/annulus_stroke.json, benchmarks/annulus_stroke_study.py). ΔP_CFD is the "
+        "drop between the chambers' pressure lines extrapolated to the gap's ends. "
+        f"ΔP_CFD / ΔP_gap law: {ratios}.",
+        "The gap law is gating where its entrance and exit losses apply, a gap between chambers "
+        f"much larger than it (gap/bore area <= {ANNULUS_GATING_AREA_RATIO:g}), and the run is "
+        "laminar or turbulent. In the first half of the compression the taper leaves a gap of "
+        "6-20 mm, 0.24-0.57 of the bore's area, and the drop is mostly the minor losses: there "
+        "the law's K_in + K_out = 1.5 overstates them (a sudden expansion into the bore loses "
+        "(1 - s)^2 of the jet's head, Borda-Carnot) and CFD gives about half the law's drop; "
+        "this is a limit of the law's validity, shown, not gated. Near the end of the stroke "
+        "(0.5 mm gap, friction-dominated) the law is checked."]
+    study = r.annulus_study
+    if study is not None:
+        for name, points in study.mesh_studies.items():
+            gci = mesh_study_gci(points)
+            cells = ", ".join(str(p.cells) for p in points)
+            y_plus = ("" if points[0].turbulence == "laminar" else
+                      "; moving-wall mean y+ " + ", ".join(
+                          f"{p.y_plus_moving_wall[2]:.2f}" for p in points))
+            text.append(
+                f"Mesh study ({name}, t = {points[0].time_s:.5f} s, Re {points[0].reynolds:.3g};"
+                f" {cells} cells{y_plus}): apparent order {gci.order:.2f}, extrapolated ΔP "
+                f"{gci.extrapolated:.5g} Pa, GCI_fine {100 * gci.gci_fine:.2f} % "
+                f"(Celik et al. 2008).")
+    return tuple(text)
