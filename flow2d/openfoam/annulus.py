@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from types import MappingProxyType
@@ -32,17 +31,16 @@ import numpy as np
 
 from flow2d.cases.buffer import PassageGeometry, passage_case
 from flow2d.errors import CaseError
-from flow2d.openfoam.blockmesh import WedgeMesh, block_entries
+from flow2d.openfoam.blockmesh import WedgeMesh
 from flow2d.openfoam.case import (CASE_FILE, DEFAULT_RESISTANCE_TOLERANCE,
                                   DEFAULT_WEDGE_ANGLE_deg, InletProfile, Turbulence)
-from flow2d.openfoam.dictionaries import (NUT_WALL_FUNCTION, boundary_field, control_dict,
-                                          fv_schemes, fv_solution, inlet_face_velocities_m_s,
-                                          inlet_turbulence, transport_properties,
-                                          turbulence_properties)
+from flow2d.openfoam.dictionaries import (NUT_WALL_FUNCTION, boundary_field,
+                                          inlet_face_velocities_m_s, inlet_turbulence)
 from flow2d.openfoam.environment import OpenFOAMError, OpenFOAMInstall, find_openfoam
 from flow2d.openfoam.foamfile import write_foam_file
-from flow2d.openfoam.reader import (full_flow_rate_m3_s, read_history, read_log, read_y_plus,
-                                    resistance_history, steady_change)
+from flow2d.openfoam.writer import write_system_and_constant
+from flow2d.openfoam.reader import (cell_fields, full_flow_rate_m3_s, read_history, read_log,
+                                    read_y_plus, resistance_history, steady_change)
 from flow2d.openfoam.runner import DEFAULT_TIMEOUT_s, run_application, run_steady
 from lumped.passages import annulus_reynolds
 
@@ -241,14 +239,7 @@ def _fields(case: AnnulusWedgeCase) -> dict[str, tuple[str, dict]]:
 def write_annulus_case(case: AnnulusWedgeCase, folder: Path) -> Path:
     """Write the complete case into ``folder`` (use a fresh folder per run)."""
     folder = Path(folder)
-    system, constant = folder / "system", folder / "constant"
-    write_foam_file(system / "blockMeshDict", "dictionary", block_entries(case.mesh))
-    write_foam_file(system / "controlDict", "dictionary",
-                    control_dict(case, "simpleFoam", case.max_iterations, 1))
-    write_foam_file(system / "fvSchemes", "dictionary", fv_schemes(case, transient=False))
-    write_foam_file(system / "fvSolution", "dictionary", fv_solution(case))
-    write_foam_file(constant / "transportProperties", "dictionary", transport_properties(case))
-    write_foam_file(constant / "turbulenceProperties", "dictionary", turbulence_properties(case))
+    write_system_and_constant(case, folder)
     for name, (kind, field) in _fields(case).items():
         write_foam_file(folder / "0" / name, kind, field)
     record = asdict(case) | {"kind": ANNULUS_CASE_KIND, "turbulence": case.turbulence.value,
@@ -337,40 +328,6 @@ def read_annulus_result(case: AnnulusWedgeCase, case_dir: Path, wall_time_s: flo
                          len(history.time), float(wall_time_s), change,
                          case.resistance_tolerance, bool(change <= case.resistance_tolerance),
                          log.initial_residuals, log.continuity_error, read_y_plus(case_dir, "0"))
-
-
-def cell_fields(case_dir: Path, names: tuple[str, ...], install: OpenFOAMInstall) -> dict:
-    """Cell centres (``z_m``, ``r_m``), volumes (``V_m3``) and the named fields of the latest
-    time of a run case (ASCII; ``postProcess -func writeCellCentres / writeCellVolumes``)."""
-    case_dir = Path(case_dir)
-    last = max((p for p in case_dir.iterdir() if p.is_dir() and _is_time(p.name)
-                and p.name != "0"), key=lambda p: float(p.name), default=None)
-    if last is None:
-        raise OpenFOAMError(f"{case_dir}: no time folder was written (see log.simpleFoam)")
-    for function in ("writeCellCentres", "writeCellVolumes"):
-        subprocess.run([install.executable("postProcess"), "-func", function, "-time",
-                        last.name], cwd=case_dir, env=install.environment(), check=True,
-                       capture_output=True)
-    cx, cy, cz, vol = (internal_scalars(last / n) for n in ("Cx", "Cy", "Cz", "V"))
-    out = {"z_m": cx, "r_m": np.hypot(cy, cz), "V_m3": vol}
-    out.update({name: internal_scalars(last / name) for name in names})
-    return out
-
-
-def internal_scalars(path: Path) -> np.ndarray:
-    """The values of a field file's ``internalField nonuniform List<scalar>`` (ASCII)."""
-    lines = Path(path).read_text(encoding="utf-8").splitlines()
-    start = next(i for i, line in enumerate(lines) if line.startswith("internalField"))
-    count = int(lines[start + 1])
-    return np.array([float(v) for v in lines[start + 3:start + 3 + count]])
-
-
-def _is_time(name: str) -> bool:
-    try:
-        float(name)
-    except ValueError:
-        return False
-    return True
 
 
 def section_mean_pressure_Pa(case: AnnulusWedgeCase, field: dict,

@@ -21,6 +21,7 @@ from __future__ import annotations
 import json
 import math
 import re
+import subprocess
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
@@ -29,7 +30,7 @@ from types import MappingProxyType
 import numpy as np
 
 from flow2d.openfoam.case import MONITORS, OrificeWedgeCase
-from flow2d.openfoam.environment import OpenFOAMError
+from flow2d.openfoam.environment import OpenFOAMError, OpenFOAMInstall
 from flow2d.openfoam.writer import read_case
 from lumped.passages import disc_area_m2, hole_reynolds
 
@@ -290,3 +291,37 @@ def _result(case, case_dir, method, r, q, change, iterations, log, wall_time_s, 
                           log.final_residuals, log.continuity_error, change,
                           case.resistance_tolerance, bool(change <= case.resistance_tolerance),
                           y_plus)
+
+
+def cell_fields(case_dir: Path, names: tuple[str, ...], install: OpenFOAMInstall) -> dict:
+    """Cell centres (``z_m``, ``r_m``), volumes (``V_m3``) and the named fields of the latest
+    time of a run case (ASCII; ``postProcess -func writeCellCentres / writeCellVolumes``)."""
+    case_dir = Path(case_dir)
+    last = max((p for p in case_dir.iterdir() if p.is_dir() and _is_time(p.name)
+                and p.name != "0"), key=lambda p: float(p.name), default=None)
+    if last is None:
+        raise OpenFOAMError(f"{case_dir}: no time folder was written (see log.simpleFoam)")
+    for function in ("writeCellCentres", "writeCellVolumes"):
+        subprocess.run([install.executable("postProcess"), "-func", function, "-time",
+                        last.name], cwd=case_dir, env=install.environment(), check=True,
+                       capture_output=True)
+    cx, cy, cz, vol = (internal_scalars(last / n) for n in ("Cx", "Cy", "Cz", "V"))
+    out = {"z_m": cx, "r_m": np.hypot(cy, cz), "V_m3": vol}
+    out.update({name: internal_scalars(last / name) for name in names})
+    return out
+
+
+def internal_scalars(path: Path) -> np.ndarray:
+    """The values of a field file's ``internalField nonuniform List<scalar>`` (ASCII)."""
+    lines = Path(path).read_text(encoding="utf-8").splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("internalField"))
+    count = int(lines[start + 1])
+    return np.array([float(v) for v in lines[start + 3:start + 3 + count]])
+
+
+def _is_time(name: str) -> bool:
+    try:
+        float(name)
+    except ValueError:
+        return False
+    return True

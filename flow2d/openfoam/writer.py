@@ -26,14 +26,8 @@ def write_case(case: OrificeWedgeCase, folder: Path) -> Path:
     """Write the complete case into ``folder`` (created; an existing case there is replaced
     file by file, earlier results are not removed: use a fresh folder per run)."""
     folder = Path(folder)
-    system, constant, zero = folder / "system", folder / "constant", folder / "0"
-    write_foam_file(system / "blockMeshDict", "dictionary", block_entries(case.mesh))
-    write_foam_file(system / "controlDict", "dictionary",
-                    control_dict(case, "simpleFoam", case.max_iterations, 1))
-    write_foam_file(system / "fvSchemes", "dictionary", fv_schemes(case, transient=False))
-    write_foam_file(system / "fvSolution", "dictionary", fv_solution(case))
-    write_foam_file(constant / "transportProperties", "dictionary", transport_properties(case))
-    write_foam_file(constant / "turbulenceProperties", "dictionary", turbulence_properties(case))
+    zero = folder / "0"
+    write_system_and_constant(case, folder)
     write_foam_file(zero / "U", "volVectorField", velocity_field(case))
     write_foam_file(zero / "p", "volScalarField", pressure_field(case))
     if case.turbulence is Turbulence.K_OMEGA_SST:
@@ -41,6 +35,20 @@ def write_case(case: OrificeWedgeCase, folder: Path) -> Path:
             write_foam_file(zero / name, "volScalarField", field)
     (folder / CASE_FILE).write_text(json.dumps(case_record(case), indent=1), encoding="utf-8")
     return folder
+
+
+def write_system_and_constant(case, folder: Path) -> None:
+    """system/ (blockMeshDict, controlDict for simpleFoam, fvSchemes, fvSolution) and
+    constant/ of a wedge case (the orifice's or the annulus': its mesh, turbulence, iterations
+    and viscosity)."""
+    system, constant = Path(folder) / "system", Path(folder) / "constant"
+    write_foam_file(system / "blockMeshDict", "dictionary", block_entries(case.mesh))
+    write_foam_file(system / "controlDict", "dictionary",
+                    control_dict(case, "simpleFoam", case.max_iterations, 1))
+    write_foam_file(system / "fvSchemes", "dictionary", fv_schemes(case, transient=False))
+    write_foam_file(system / "fvSolution", "dictionary", fv_solution(case))
+    write_foam_file(constant / "transportProperties", "dictionary", transport_properties(case))
+    write_foam_file(constant / "turbulenceProperties", "dictionary", turbulence_properties(case))
 
 
 def case_record(case: OrificeWedgeCase) -> dict:

@@ -9,7 +9,6 @@ paper's oil.
 import csv
 import json
 import math
-import os
 import re
 
 import numpy as np
@@ -42,16 +41,6 @@ MATCHED_CELLS_PER_RADIUS = 16
 
 def flow_rate_for(reynolds: float) -> float:
     return flow_rate_for_hole_reynolds(reynolds, RADIUS_m, MU_Pa_s, RHO_kg_m3)
-
-
-@pytest.fixture(scope="module")
-def openfoam():
-    try:
-        return find_openfoam()
-    except OpenFOAMError as error:
-        if os.environ.get("HPBUFFER_REQUIRE_OPENFOAM") == "1":
-            pytest.fail(f"HPBUFFER_REQUIRE_OPENFOAM=1 but OpenFOAM is missing: {error}")
-        pytest.skip(f"OpenFOAM is not installed (`{INSTALL_COMMAND}`): {error}")
 
 
 def wedge(reynolds: float, cells_per_radius: int, **options):

@@ -6,7 +6,6 @@ The tests that run OpenFOAM skip (naming the install command) when it is not ins
 fail instead when HPBUFFER_REQUIRE_OPENFOAM=1 (CI installs it). Geometry: the buffer's spool
 guide r_i = 39.5 mm, a 0.5 mm gap (the bore at maximum compression), the paper's oil.
 """
-import os
 
 import numpy as np
 import pytest
@@ -14,7 +13,6 @@ import pytest
 from flow2d.cases.buffer import (ANNULUS_MAX_CFD_REYNOLDS, PassageGeometry, flow_for_reynolds,
                                  passage_case, solve_passage)
 from flow2d.errors import CaseError
-from flow2d.openfoam import INSTALL_COMMAND, OpenFOAMError, find_openfoam
 from flow2d.openfoam.annulus import (annulus_wedge_case, run_annulus_case,
                                      write_annulus_case)
 from flow2d.openfoam.blockmesh import ANNULUS_PATCHES, block_entries
@@ -27,16 +25,6 @@ R_I_m, GAP_m = 0.0395, 0.5e-3
 def geometry(length_m: float, wall_speed_m_s: float = 0.0) -> PassageGeometry:
     return PassageGeometry("annulus", 1, length_m, inner_radius_m=R_I_m,
                            outer_radius_m=R_I_m + GAP_m, wall_speed_m_s=wall_speed_m_s)
-
-
-@pytest.fixture(scope="module")
-def openfoam():
-    try:
-        return find_openfoam()
-    except OpenFOAMError as error:
-        if os.environ.get("HPBUFFER_REQUIRE_OPENFOAM") == "1":
-            pytest.fail(f"HPBUFFER_REQUIRE_OPENFOAM=1 but OpenFOAM is missing: {error}")
-        pytest.skip(f"OpenFOAM is not installed (`{INSTALL_COMMAND}`): {error}")
 
 
 def run(openfoam, tmp_path, g, reynolds, cells_across, **options):
@@ -73,15 +61,16 @@ def test_bad_input_is_one_error_naming_the_parameter():
                            viscosity_Pa_s=MU_Pa_s, density_kg_m3=RHO_kg_m3)
 
 
+@pytest.mark.slow   # four gap runs on 24 cells across: 77 s on this shared machine
 def test_the_developed_gradient_is_the_exact_couette_poiseuille_annulus(openfoam, tmp_path):
     """Two gaps, 50 and 100 gap widths long, at Re 1 with the spool moving at 0.5 m/s (it drags
     5.8 times the flow, so ΔP < 0): the difference of their passage drops cancels the ends and
-    is the exact developed drop (Q - Q_U) / G over the extra length (BSL 2B.7). Measured on 12
-    cells across: -0.23 %."""
+    is the exact developed drop (Q - Q_U) / G over the extra length (BSL 2B.7). Measured: -1.18 %
+    on 12 cells across (without the wall's drag), -0.16 % on 24 (this test), second order."""
     speed = 0.5
     drops = []
     for gaps in (50, 100):
-        q, result = run(openfoam, tmp_path, geometry(gaps * GAP_m, speed), 1.0, 12)
+        q, result = run(openfoam, tmp_path, geometry(gaps * GAP_m, speed), 1.0, 24)
         assert result.converged
         drops.append(result.dp_passage_Pa)
     extra = 50 * GAP_m

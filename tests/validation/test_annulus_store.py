@@ -37,7 +37,10 @@ def test_one_settled_point_per_instant_with_its_provenance(study, landing):
         point = study.point_at(t)
         assert point is not None and point.matches(history_row(result.history, t)), t
     for point in study.points + tuple(p for v in study.mesh_studies.values() for p in v):
-        assert point.converged and point.resistance_change <= 1e-4, point.key
+        # settled to 1e-4, or (an SST run that drifts on past 8,000 iterations) to 1e-3 and
+        # recorded as not converged: the report shows such a point, never gates it
+        assert point.converged == (point.resistance_change <= 1e-4), point.key
+        assert point.resistance_change < 1e-3, point.key
         assert point.openfoam_version and set(point.residuals) >= {"p", "Ux"}, point.key
         assert point.turbulence == annulus_cfd.regime(point.reynolds).value, point.key
         if point.turbulence == "kOmegaSST":

@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import json
 import math
-import subprocess
 import tempfile
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -25,7 +24,7 @@ from flow2d.openfoam import read_result
 from flow2d.openfoam.case import (DEFAULT_MAX_ITERATIONS, DEFAULT_RESISTANCE_TOLERANCE,
                                   DEFAULT_WEDGE_ANGLE_deg,
                                   INLET_MIXING_LENGTH_PER_DIAMETER, INLET_TURBULENCE_INTENSITY)
-from flow2d.openfoam.reader import RUN_FILE
+from flow2d.openfoam.reader import RUN_FILE, cell_fields
 from flow2d.openfoam.runner import DEFAULT_TIMEOUT_s, run_application, run_steady
 from lumped.datafile import write_text_atomic
 from lumped.errors import ParameterError
@@ -266,33 +265,9 @@ FIELD_FILE = "rans_field_inner_holes.npz"
 beside the study for the report's picture: cell centres (z, r) and p in SI units."""
 
 
-def _internal_scalars(path: Path) -> list[float]:
-    """The values of a field file's ``internalField nonuniform List<scalar>`` (ASCII)."""
-    lines = path.read_text(encoding="utf-8").splitlines()
-    start = next(i for i, line in enumerate(lines) if line.startswith("internalField"))
-    count = int(lines[start + 1])
-    return [float(v) for v in lines[start + 3:start + 3 + count]]
-
-
 def pressure_field(case_dir: str | Path, density_kg_m3: float, install=None) -> dict:
     """(z, r, p) of a run case's last time: cell centres in m (OpenFOAM's x is the axis) and the
-    pressure in Pa relative to the outlet (``postProcess -func writeCellCentres``)."""
-    install = install or find_openfoam()
-    case_dir = Path(case_dir)
-    times = [p for p in case_dir.iterdir() if p.is_dir() and _is_time(p.name) and p.name != "0"]
-    last = max(times, key=lambda p: float(p.name))
-    subprocess.run([install.executable("postProcess"), "-func", "writeCellCentres", "-time",
-                    last.name], cwd=case_dir, env=install.environment(), check=True,
-                   capture_output=True)
-    cx, cy, cz = (_internal_scalars(last / name) for name in ("Cx", "Cy", "Cz"))
-    p = _internal_scalars(last / "p")
-    return {"z_m": cx, "r_m": [math.hypot(y, z) for y, z in zip(cy, cz)],
-            "p_Pa": [density_kg_m3 * v for v in p]}
-
-
-def _is_time(name: str) -> bool:
-    try:
-        float(name)
-    except ValueError:
-        return False
-    return True
+    pressure in Pa relative to the outlet (``flow2d.openfoam.reader.cell_fields``)."""
+    field = cell_fields(Path(case_dir), ("p",), install or find_openfoam())
+    return {"z_m": [float(v) for v in field["z_m"]], "r_m": [float(v) for v in field["r_m"]],
+            "p_Pa": [density_kg_m3 * float(v) for v in field["p"]]}
