@@ -1,23 +1,23 @@
 """The buffer's annulus between chambers as an OpenFOAM wedge case: write, run, read.
 
 The geometry and the meridional mesh are flow2d's own
-(``flow2d.cases.buffer.annulus_chambers_case``): the spool r < r_i over 0 < z < L in its bore
-r_o, chambers spanning the bore from the axis, ``ANNULUS_CHAMBER_LENGTH_IN_GAPS`` gap widths
-long, either side (the downstream one optionally lengthened, ``downstream_bore_radii``); square cells of gap/n at the gap's corners (n cells across the gap). The
-meridional plane is revolved into a 5-degree wedge (blockmesh ``annulus`` layout). Patches:
-``inlet`` (z = -Lc, the developed pipe profile of the bore, each face the exact mean of
-2 U (1 - r^2 / r_o^2)), ``outlet`` (z = L + Lc, p = 0), ``moving_wall`` (the spool's side,
-axial speed = the passage's wall speed), ``wall`` (the spool's end faces and the bore, at rest),
-``axis``, ``front``/``back``. Laminar or k-omega SST (Spalding's wall function on both walls),
-simpleFoam with the orifice case's numerics (flow2d.openfoam.dictionaries), run steady until R
-has settled to the tolerance or ``max_iterations`` (an unsettled run is recorded as not
-converged: no time-averaged fallback here).
+(``flow2d.cases.buffer.annulus_chambers_case``): the spool r < r_i over 0 < z < L in its bore r_o,
+chambers spanning the bore from the axis, ``ANNULUS_CHAMBER_LENGTH_IN_GAPS`` gap widths long,
+either side (the downstream one optionally lengthened, ``downstream_bore_radii``); square cells of
+gap/n at the gap's corners (n cells across the gap). The meridional plane is revolved into a
+5-degree wedge (blockmesh ``annulus`` layout). Patches: ``inlet`` (z = -Lc, the developed pipe
+profile of the bore, each face the exact mean of 2 U (1 - r^2 / r_o^2)), ``outlet`` (z = L + Ld, p
+= 0), ``moving_wall`` (the spool's side, axial speed = the passage's wall speed), ``wall`` (the
+spool's end faces and the bore, at rest), ``axis``, ``front``/``back``. Laminar or k-omega SST
+(Spalding's wall function on both walls), simpleFoam with the orifice case's numerics
+(flow2d.openfoam.dictionaries), run steady until R has settled to the tolerance or
+``max_iterations`` (an unsettled run is recorded as not converged: no time-averaged fallback here).
 
 The passage's pressure drop (:attr:`AnnulusResult.dp_passage_Pa`) is the difference of the
-chambers' cross-section mean pressure lines extrapolated to the gap's ends (z = 0 and L) from
-the planes ``UPSTREAM_PLANES`` and ``DOWNSTREAM_PLANES``: the usual definition of a passage's
-loss between two pipes, which leaves out the chambers' own wall friction (the bore's chambers
-have 1.8-40 times the gap's area, so at wide gaps their friction is a few % of the drop).
+chambers' cross-section mean pressure lines extrapolated to the gap's ends (z = 0 and L) from the
+planes ``UPSTREAM_PLANES`` and ``DOWNSTREAM_PLANES``: the usual definition of a passage's loss
+between two pipes, which leaves out the chambers' own wall friction (the bore's chambers have
+1.8-40 times the gap's area, so at wide gaps their friction is a few % of the drop).
 """
 from __future__ import annotations
 
@@ -29,7 +29,7 @@ from types import MappingProxyType
 
 import numpy as np
 
-from flow2d.cases.buffer import PassageGeometry, passage_case
+from flow2d.cases.buffer import ANNULUS_BASE_CELLS_ACROSS, PassageGeometry, passage_case
 from flow2d.errors import CaseError
 from flow2d.openfoam.blockmesh import WedgeMesh
 from flow2d.openfoam.case import (CASE_FILE, DEFAULT_RESISTANCE_TOLERANCE,
@@ -142,8 +142,9 @@ def annulus_wedge_case(geometry: PassageGeometry, flow_rate_m3_s: float, *,
     at ``refine`` (or ``cells_across``); a ``CaseError`` names a bad parameter.
 
     ``downstream_bore_radii``: the downstream chamber lengthened to this many bore radii (its
-    cells continue flow2d's growth up to MAX_EXTENSION_CELL_IN_BORE_RADII r_o); None keeps
-    flow2d's (the matched mesh)."""
+    cells continue flow2d's growth up to MAX_EXTENSION_CELL_IN_BORE_RADII r_o at flow2d's 16
+    cells across, in proportion to the cell size elsewhere); None keeps flow2d's (the matched
+    mesh)."""
     if not geometry.is_annulus:
         raise CaseError(f"annulus_wedge_case needs the annulus, got passage {geometry.name!r}")
     if not flow_rate_m3_s > 0.0:
@@ -171,7 +172,9 @@ def annulus_wedge_case(geometry: PassageGeometry, flow_rate_m3_s: float, *,
     downstream = lc
     if downstream_bore_radii is not None:
         downstream = max(lc, float(downstream_bore_radii) * ro)
-        z_nodes = _extended(z_nodes, length + downstream, MAX_EXTENSION_CELL_IN_BORE_RADII * ro)
+        cap = (MAX_EXTENSION_CELL_IN_BORE_RADII * ro * ANNULUS_BASE_CELLS_ACROSS
+               / p["cells_across"])   # refined with the rest of the mesh
+        z_nodes = _extended(z_nodes, length + downstream, cap)
     wedge = WedgeMesh(z_nodes, tuple(map(float, mesh.r_nodes_m)),
                       (-lc, 0.0, length, length + downstream), (0.0, ri, ro), angle, "annulus")
     return AnnulusWedgeCase(ri, ro, length, lc, downstream, float(flow_rate_m3_s),

@@ -20,7 +20,8 @@ def frame(result: StrokeResult) -> pd.DataFrame:
         "flow_rate_m3_s": p.flow_rate_m3_s, "reynolds": p.reynolds, "source": p.source,
         "dp_cfd_MPa": p.dp_cfd_Pa / 1e6, "dp_physical_MPa": p.dp_physical_Pa / 1e6,
         "dp_laminar_MPa": p.dp_laminar_Pa / 1e6, "ratio_physical": p.ratio_physical,
-        "ratio_laminar": p.ratio_laminar} for p in result.points])
+        "ratio_laminar": p.ratio_laminar, "area_ratio": p.area_ratio,
+        "converged": p.converged} for p in result.points])
 
 
 def section(ctx, outcomes) -> Section:
@@ -31,7 +32,8 @@ def section(ctx, outcomes) -> Section:
     table = frame(r)
     figures = [Figure("stroke_dp_ratio", ratio_along_stroke(
         table, STROKE_TOLERANCE, ctx.figure_dir / "stroke_dp_ratio.png"),
-        "ΔP_CFD / ΔP_lumped of each hole set along the compression of the 3 m/s landing "
+        "ΔP_CFD / ΔP_lumped of each hole set and the annulus along the compression of the 3 m/s "
+        "landing "
         "(physical model): left the physical model's orifice law (gating ±10 %), right the "
         "paper's laminar law (log scale, shown only)")]
     if r.pictures:
@@ -62,8 +64,8 @@ def section(ctx, outcomes) -> Section:
         *annulus_paragraphs(r, table),
         "Not compared: the one-way valve (closed during compression).")
     return Section("stroke", TITLE, own.checks,
-                   (Table("stroke_dp", "Each hole set along the compression: CFD and both "
-                          "lumped laws", table),), tuple(figures), paragraphs, r.missing)
+                   (Table("stroke_dp", "Each hole set and the annulus along the compression: CFD "
+                          "and both lumped laws", table),), tuple(figures), paragraphs, r.missing)
 
 
 def annulus_paragraphs(r: StrokeResult, table: pd.DataFrame) -> tuple[str, ...]:
@@ -84,12 +86,7 @@ def annulus_paragraphs(r: StrokeResult, table: pd.DataFrame) -> tuple[str, ...]:
         f"ΔP_CFD / ΔP_gap law: {ratios}.",
         "The gap law is gating where its entrance and exit losses apply, a gap between chambers "
         f"much larger than it (gap/bore area <= {ANNULUS_GATING_AREA_RATIO:g}), and the run is "
-        "laminar or turbulent. In the first half of the compression the taper leaves a gap of "
-        "6-20 mm, 0.24-0.57 of the bore's area, and the drop is mostly the minor losses: there "
-        "the law's K_in + K_out = 1.5 overstates them (a sudden expansion into the bore loses "
-        "(1 - s)^2 of the jet's head, Borda-Carnot) and CFD gives about half the law's drop; "
-        "this is a limit of the law's validity, shown, not gated. Near the end of the stroke "
-        "(0.5 mm gap, friction-dominated) the law is checked."]
+        "laminar or turbulent (not transitional) and settled." + _wide_gap_sentence(rows)]
     study = r.annulus_study
     if study is not None:
         for name, points in study.mesh_studies.items():
@@ -104,3 +101,17 @@ def annulus_paragraphs(r: StrokeResult, table: pd.DataFrame) -> tuple[str, ...]:
                 f"{gci.extrapolated:.5g} Pa, GCI_fine {100 * gci.gci_fine:.2f} % "
                 f"(Celik et al. 2008).")
     return tuple(text)
+
+
+def _wide_gap_sentence(rows: pd.DataFrame) -> str:
+    """The instants beyond the gating area ratio: their range of ratios and why."""
+    wide = rows[rows["area_ratio"] > ANNULUS_GATING_AREA_RATIO]
+    if wide.empty:
+        return ""
+    return (f" At {len(wide)} instants (t <= {1e3 * wide['time_s'].max():.1f} ms) the taper "
+            f"leaves a gap of {wide['area_ratio'].min():.2f}-{wide['area_ratio'].max():.2f} of "
+            "the bore's area and the drop is mostly the minor losses: CFD gives "
+            f"{wide['ratio_physical'].min():.2f}-{wide['ratio_physical'].max():.2f} of the law's "
+            "drop, whose K_in + K_out = 1.5 are the large-chamber limits (a sudden expansion "
+            "into the bore loses (1 - s)^2 of the jet's head, Borda-Carnot): a limit of the "
+            "law's validity, shown, not gated.")
