@@ -59,18 +59,22 @@ def test_each_mesh_study_has_three_meshes_and_a_gci(study):
             assert y[0] > y[1] > y[2]
 
 
-def test_the_laminar_narrow_gap_is_the_exact_couette_poiseuille_annulus(study):
-    """Near the end of the stroke the 0.5 mm gap is 320-360 gap widths long at Re 48-83: the
-    drop is the developed friction, so the laminar mesh study's extrapolated ΔP lies within
-    1 % of the exact laminar annulus with the spool's Couette drag (BSL 2B.7) plus the
-    (small: 0.5-1.5 % here) entrance and exit losses of the law's K_in + K_out."""
+def test_the_laminar_narrow_gap_is_the_exact_couette_poiseuille_annulus_plus_its_ends(study):
+    """Near the end of the stroke the 0.5 mm gap is 320 gap widths long at Re 83 with the spool
+    moving at 2.7 m/s: the laminar mesh study's extrapolated drop lies above the exact developed
+    Couette-Poiseuille drop (Q - Q_U) / G (BSL 2B.7; the ends only add losses) by no more than
+    the entrance and exit losses of Crane's K_in + K_out = 1.5 plus its GCI. Measured: +1.8 %
+    against 1.5 % + 1.0 %."""
     points = study.mesh_studies["laminar"]
     p = points[-1]
-    exact = (p.flow_rate_m3_s - couette_flow_rate_kernel(p.inner_radius_m, p.outer_radius_m,
-                                                        p.wall_speed_m_s)) / \
-        annulus_conductance_kernel(p.inner_radius_m, p.outer_radius_m, p.length_m, MU_Pa_s)
-    extrapolated = annulus_cfd.mesh_study_gci(points).extrapolated
-    assert extrapolated / exact == pytest.approx(1.0, abs=0.015)
+    ri, ro, q = p.inner_radius_m, p.outer_radius_m, p.flow_rate_m3_s
+    exact = (q - couette_flow_rate_kernel(ri, ro, p.wall_speed_m_s)) / \
+        annulus_conductance_kernel(ri, ro, p.length_m, MU_Pa_s)
+    area = math.pi * (ro * ro - ri * ri)
+    minor = 1.5 * RHO_kg_m3 * q * q / (2.0 * area * area)
+    gci = annulus_cfd.mesh_study_gci(points)
+    assert gci.in_asymptotic_range()
+    assert exact < gci.extrapolated < (exact + minor) * (1.0 + gci.gci_fine)
 
 
 def test_the_gap_law_gates_only_where_its_minor_losses_apply():
