@@ -25,8 +25,8 @@ def ratio_along_stroke(frame, tolerance: float, path: Path) -> Path:
     fig, axes = plt.subplots(1, 2, figsize=(11.0, 4.0), sharey=False)
     for ax, column, title in ((axes[0], "ratio_physical",
                                "physical model's orifice law (annulus: its gap law)"),
-                              (axes[1], "ratio_laminar", "paper's laminar law (Hagen-Poiseuille; "
-                               "annulus: exact laminar with Couette drag)")):
+                              (axes[1], "ratio_laminar",
+                               "paper's laminar law (Hagen-Poiseuille; annulus: exact)")):
         for passage, rows in frame.groupby("passage"):
             line, = ax.plot(rows["time_s"] * 1e3, rows[column], "-", lw=1, label=passage)
             for source, part in rows.groupby("source"):

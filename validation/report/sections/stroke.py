@@ -86,7 +86,8 @@ def annulus_paragraphs(r: StrokeResult, table: pd.DataFrame) -> tuple[str, ...]:
         f"ΔP_CFD / ΔP_gap law: {ratios}.",
         "The gap law is gating where its entrance and exit losses apply, a gap between chambers "
         f"much larger than it (gap/bore area <= {ANNULUS_GATING_AREA_RATIO:g}), and the run is "
-        "laminar or turbulent (not transitional) and settled." + _wide_gap_sentence(rows)]
+        "laminar or turbulent (not transitional) and settled" + _gated_sentence(rows) +
+        _wide_gap_sentence(rows)]
     study = r.annulus_study
     if study is not None:
         for name, points in study.mesh_studies.items():
@@ -103,15 +104,35 @@ def annulus_paragraphs(r: StrokeResult, table: pd.DataFrame) -> tuple[str, ...]:
     return tuple(text)
 
 
+def _gated_sentence(rows: pd.DataFrame) -> str:
+    """How many instants the gap law is checked at, and their ratios."""
+    gated = rows[(rows["area_ratio"] <= ANNULUS_GATING_AREA_RATIO) & rows["converged"]
+                 & rows["source"].isin(("annulus_laminar", "annulus_sst"))]
+    if gated.empty:
+        return ": at no instant of this landing."
+    return (f": {len(gated)} of {len(rows)} instants, ΔP_CFD / ΔP_gap law "
+            f"{gated['ratio_physical'].min():.3f}-{gated['ratio_physical'].max():.3f}.")
+
+
 def _wide_gap_sentence(rows: pd.DataFrame) -> str:
-    """The instants beyond the gating area ratio: their range of ratios and why."""
-    wide = rows[rows["area_ratio"] > ANNULUS_GATING_AREA_RATIO]
-    if wide.empty:
-        return ""
-    return (f" At {len(wide)} instants (t <= {1e3 * wide['time_s'].max():.1f} ms) the taper "
-            f"leaves a gap of {wide['area_ratio'].min():.2f}-{wide['area_ratio'].max():.2f} of "
-            "the bore's area and the drop is mostly the minor losses: CFD gives "
-            f"{wide['ratio_physical'].min():.2f}-{wide['ratio_physical'].max():.2f} of the law's "
-            "drop, whose K_in + K_out = 1.5 are the large-chamber limits (a sudden expansion "
-            "into the bore loses (1 - s)^2 of the jet's head, Borda-Carnot): a limit of the "
-            "law's validity, shown, not gated.")
+    """The non-gating instants: the wide gaps (beyond the gating area ratio) and the
+    transitional Re, each with its range of ratios and why."""
+    transitional = rows["source"] == "annulus_transition"
+    wide = rows[(rows["area_ratio"] > ANNULUS_GATING_AREA_RATIO) & ~transitional]
+    text = ""
+    if not wide.empty:
+        text += (f" At {len(wide)} instants ({1e3 * wide['time_s'].min():.1f}-"
+                 f"{1e3 * wide['time_s'].max():.1f} ms) the taper leaves a gap of "
+                 f"{wide['area_ratio'].min():.2f}-{wide['area_ratio'].max():.2f} of the bore's "
+                 "area and the drop is mostly the minor losses: CFD gives "
+                 f"{wide['ratio_physical'].min():.2f}-{wide['ratio_physical'].max():.2f} of the "
+                 "law's drop, whose K_in + K_out = 1.5 are the large-chamber limits (a sudden "
+                 "expansion into the bore loses (1 - s)^2 of the jet's head, Borda-Carnot): a "
+                 "limit of the law's validity, shown, not gated.")
+    if transitional.any():
+        shown = ", ".join(f"{1e3 * t:.1f} ms {x:.3f}" for t, x in
+                          zip(rows.loc[transitional, "time_s"],
+                              rows.loc[transitional, "ratio_physical"]))
+        text += (f" Transitional gap Re (laminar-equivalent Re* < 2000; the steady laminar "
+                 f"solve diverges there, SST assumes a turbulent flow): {shown}, shown only.")
+    return text
