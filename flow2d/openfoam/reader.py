@@ -297,9 +297,8 @@ def cell_fields(case_dir: Path, names: tuple[str, ...], install: OpenFOAMInstall
     """Cell centres (``z_m``, ``r_m``), volumes (``V_m3``) and the named fields of the latest
     time of a run case (ASCII; ``postProcess -func writeCellCentres / writeCellVolumes``)."""
     case_dir = Path(case_dir)
-    last = max((p for p in case_dir.iterdir() if p.is_dir() and _is_time(p.name)
-                and p.name != "0"), key=lambda p: float(p.name), default=None)
-    if last is None:
+    last = case_dir / latest_time(case_dir)
+    if last.name == "0":
         raise OpenFOAMError(f"{case_dir}: no time folder was written (see log.simpleFoam)")
     for function in ("writeCellCentres", "writeCellVolumes"):
         subprocess.run([install.executable("postProcess"), "-func", function, "-time",
@@ -319,7 +318,13 @@ def internal_scalars(path: Path) -> np.ndarray:
     return np.array([float(v) for v in lines[start + 3:start + 3 + count]])
 
 
-def _is_time(name: str) -> bool:
+def latest_time(case_dir: Path) -> str:
+    """Name of the latest time folder (0 if none was written)."""
+    names = [p.name for p in Path(case_dir).iterdir() if p.is_dir() and _is_number(p.name)]
+    return max(names, key=float, default="0")
+
+
+def _is_number(name: str) -> bool:
     try:
         float(name)
     except ValueError:

@@ -22,8 +22,9 @@ from flow2d.openfoam.case import OrificeWedgeCase
 from flow2d.openfoam.dictionaries import STOP_SIGNAL, control_dict, fv_schemes
 from flow2d.openfoam.environment import OpenFOAMError, OpenFOAMInstall, find_openfoam
 from flow2d.openfoam.foamfile import write_foam_file
-from flow2d.openfoam.reader import (RUN_FILE, OpenFOAMResult, SolveMethod, read_history,
-                                    read_result, resistance_history, steady_change)
+from flow2d.openfoam.reader import (RUN_FILE, OpenFOAMResult, SolveMethod, latest_time,
+                                    read_history, read_result, resistance_history,
+                                    steady_change)
 from flow2d.openfoam.writer import read_case
 
 DEFAULT_TIMEOUT_s = 1800.0
@@ -97,20 +98,6 @@ def _settled(case: OrificeWedgeCase, case_dir: Path) -> bool:
         return False
     return len(history.time) > 0 and \
         steady_change(resistance_history(case, history)) <= case.resistance_tolerance
-
-
-def latest_time(case_dir: Path) -> str:
-    """Name of the latest time folder (0 if none was written)."""
-    names = [p.name for p in Path(case_dir).iterdir() if p.is_dir() and _is_number(p.name)]
-    return max(names, key=float, default="0")
-
-
-def _is_number(name: str) -> bool:
-    try:
-        float(name)
-    except ValueError:
-        return False
-    return True
 
 
 def run_time_averaged(install: OpenFOAMInstall, case: OrificeWedgeCase, case_dir: Path,
