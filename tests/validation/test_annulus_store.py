@@ -30,7 +30,7 @@ def landing():
     return buffer, lumped.simulate(buffer, v0=buffer.vehicle.landing_speed_m_s)
 
 
-def test_one_settled_point_per_instant_with_its_provenance(study, landing):
+def test_one_point_per_instant_with_its_provenance_and_settling(study, landing):
     buffer, result = landing
     times = stroke.instants(result.metrics)
     for t in times:
