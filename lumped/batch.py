@@ -24,7 +24,7 @@ from lumped.dynamics import SpoolMode, resistant_force_N, touchdown
 from lumped.energy import landing_energy_J
 from lumped.errors import IntegrationError, LumpedError, ParameterError
 from lumped.events import Event
-from lumped.integration import (ATOL_SCALE, DEFAULT_RTOL, PHYSICAL_RTOL, check_inputs,
+from lumped.integration import (DEFAULT_RTOL, PHYSICAL_RTOL, atol_scale, check_inputs,
                                 initial_mode, require_compression, simulate)
 from lumped.metrics import (LandingMetrics, ReynoldsMax, compression_work_J, efficiency_bound,
                             efficiency_of_work, is_settled)
@@ -175,21 +175,43 @@ def prepare_compiled(buffer: BufferParameters, keywords: dict) -> CompiledCase |
     if isinstance(max_step, bool) or not isinstance(max_step, (int, float)) or not max_step > 0:
         raise ParameterError(f"max_step must be a positive number, got {max_step!r}")
     v, vh, loss = touchdown(plant, float(kw["v0"]))
-    y0 = np.array([0.0, v, 0.0, vh, loss])
+    y0 = np.array([0.0, v, 0.0, vh, loss, *plant.initial_extra()])
     return CompiledCase(plant, float(kw["v0"]), y0, initial_mode(plant, y0),
                         float(kw["t_end"]), float(rtol), float(max_step))
 
 
+def real_gas_table(cases: list[CompiledCase]) -> np.ndarray:
+    """The nitrogen table (:mod:`lumped.gas_table`) that covers every real-gas case's charge
+    from touchdown to past its end of stroke (rigid oil: the gas volume A_eff (l_a0 - x));
+    empty when no case has the real gas."""
+    charged = [c.plant for c in cases if c.plant.real_gas is not None]
+    if not charged:
+        return np.empty(0)
+    gas_table = importlib.import_module("lumped.gas_table")
+    bounds = gas_table.union_bounds(
+        gas_table.charge_bounds(plant.real_gas.mass_kg, plant.gas_volume0_m3,
+                                plant.area_m2 * (plant.column_m - plant.stroke_end_m),
+                                plant.real_gas.wall_temperature_K, plant.p0_Pa)
+        for plant in charged)
+    return gas_table.build_table(*bounds)
+
+
 def run_compiled(cases: list[CompiledCase], keep_errors: bool) -> list[dict]:
-    """The metrics rows of ``cases`` integrated by :func:`lumped.compiled.integrate_many`."""
+    """The metrics rows of ``cases`` integrated by :func:`lumped.compiled.integrate_many`
+    (one call per state size: the paper's five states, the real gas's seven)."""
     compiled = importlib.import_module("lumped.compiled")
     codes = {name: code for code, name in enumerate(compiled.MODE_NAMES)}
-    out = compiled.integrate_many(
-        np.array([compiled.parameter_vector(c.plant) for c in cases]),
-        np.array([c.y0 for c in cases]),
-        np.array([codes[SpoolMode(c.mode).value] for c in cases], dtype=np.int64),
-        np.array([c.t_end for c in cases]), np.array([c.rtol for c in cases]),
-        np.array([c.max_step for c in cases]), *compiled.tableau(), ATOL_SCALE)
+    out = np.empty((len(cases), compiled.OUT_SIZE))
+    for size in sorted({len(c.y0) for c in cases}):
+        rows = [i for i, c in enumerate(cases) if len(c.y0) == size]
+        group = [cases[i] for i in rows]
+        out[rows] = compiled.integrate_many(
+            np.array([compiled.parameter_vector(c.plant) for c in group]),
+            real_gas_table(group), np.array([c.y0 for c in group]),
+            np.array([codes[SpoolMode(c.mode).value] for c in group], dtype=np.int64),
+            np.array([c.t_end for c in group]), np.array([c.rtol for c in group]),
+            np.array([c.max_step for c in group]), *compiled.tableau(),
+            atol_scale(group[0].plant))
     rows = []
     for case, result in zip(cases, out):
         try:
@@ -208,7 +230,9 @@ STATUS_MESSAGES = {-1: "the step size fell below round-off",
                        "changes)",
                    -3: "the state is not finite",
                    -4: "more than lumped.compiled.MAX_STEPS steps",
-                   -5: "the split between parallel passages (lumped.split) failed"}
+                   -5: "the split between parallel passages (lumped.split) failed",
+                   -6: "the real gas's (density, temperature) left its table (lumped.gas_table:"
+                       " the margins of charge_bounds; the engine does not extrapolate)"}
 
 
 def compiled_metrics(compiled, case: CompiledCase, r: np.ndarray) -> LandingMetrics:
@@ -229,12 +253,14 @@ def compiled_metrics(compiled, case: CompiledCase, r: np.ndarray) -> LandingMetr
                                f"{STATUS_MESSAGES[status]}")
     plant = case.plant
     bottomed = status == c.BOTTOMED_OUT
-    last = r[c.X_LAST:c.X_LAST + 5]
+    extra = len(case.y0) - 5
+    last = np.concatenate([r[c.X_LAST:c.X_LAST + 5], r[c.X_EXTRA:c.X_EXTRA + extra]])
     found = r[c.MS_FOUND] == 1.0
     require_compression(plant, found, bottomed, last, float(r[c.T_LAST]), case.t_end)
     force_max = float(r[c.FORCE_MAX])
     if found:
-        event = Event.from_state(r[c.MS_T], r[c.MS_X:c.MS_X + 5])
+        event = Event.from_state(r[c.MS_T], np.concatenate([r[c.MS_X:c.MS_X + 5],
+                                                            r[c.MS_EXTRA:c.MS_EXTRA + extra]]))
         stroke_max, t_max = event.stroke_m, event.time_s
         work = compression_work_J(plant, event)
     else:
@@ -243,7 +269,8 @@ def compiled_metrics(compiled, case: CompiledCase, r: np.ndarray) -> LandingMetr
         work = float(r[c.WORK])
     settled = is_settled(plant, last, bottomed)
     nan = float("nan")
-    rest = network(plant, *(float(value) for value in last[:4])) if settled else None
+    rest = (network(plant, *(float(value) for value in last[:4]),
+                    tuple(float(value) for value in last[5:])) if settled else None)
     force_rest = float(resistant_force_N(plant, rest.p_lower_Pa)) if settled else nan
     landing = landing_energy_J(plant.mass_body_kg + plant.mass_spool_kg, case.v0, stroke_max,
                                plant.gravity_m_s2)

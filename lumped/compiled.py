@@ -31,13 +31,14 @@ import hashlib
 import math
 import os
 import types
+from collections import namedtuple
 from pathlib import Path
 
 import numba
 import numpy as np
 from scipy.integrate import RK45
 
-from lumped import gas, passages
+from lumped import gas, gas_table, passages, real_gas
 from lumped.integration import CONTACT_MARGIN_M
 from lumped.plant import Plant
 
@@ -56,9 +57,15 @@ slots of the splits' warm start (lumped.split.SplitMemory) and of a failed split
  G_SPOOL, G_VALVE, ANNULUS_FACTOR, SPOOL_AREA, GUIDE_RADIUS, BORE_LARGE, BORE_SMALL, TAPER,
  ANNULUS_L0, SPRING, PRELOAD, TRAVEL, VISCOSITY, DENSITY, STROKE_END, D_DAMPING, N_DAMPING,
  D_FLOW, N_FLOW, D_SPOOL, N_SPOOL, D_VALVE, N_VALVE, ORIFICE, L_DAMPING, L_FLOW, L_SPOOL,
- L_VALVE, MEMORY_FLOW, MEMORY_DROP, MEMORY_EXPONENT, MEMORY_SHARE, SPLIT_FAILED
- ) = range(len(PARAMETER_FIELDS) + 10)
-PARAMETER_SIZE = SPLIT_FAILED + 1
+ L_VALVE, MEMORY_FLOW, MEMORY_DROP, MEMORY_EXPONENT, MEMORY_SHARE, SPLIT_FAILED,
+ REAL_GAS, GAS_MASS, WALL_TEMPERATURE, TIME_CONSTANT, INTERNAL_ENERGY0, TABLE_FAILED
+ ) = range(len(PARAMETER_FIELDS) + 16)
+PARAMETER_SIZE = TABLE_FAILED + 1
+"""After SPLIT_FAILED: the real gas (REAL_GAS a flag, the charge's mass, the wall's
+temperature, tau, u at touchdown; lumped.gas_spring.RealGasCharge) and the slot of a state
+outside the gas's table. The integrator's vector is the landing's parameter vector followed
+by the batch's table of nitrogen (:mod:`lumped.gas_table`; empty without the real gas)."""
+TABLE_START = PARAMETER_SIZE
 
 # Spool contact modes (lumped.dynamics.SpoolMode) as codes.
 SEATED, FREE, AT_TOP = 0, 1, 2
@@ -66,22 +73,27 @@ MODE_NAMES = ("seated", "free", "at_top")
 
 # What one evaluation gives (:func:`evaluate`), by index.
 (ACC, SPOOL_ACC, DISSIPATION, P_LOWER, P_INNER, P_UPPER, Q_IN, Q_SPOOL, Q_ANNULUS, Q_VALVE,
- Q_DAMPING, BORE, DRIVING, REACTION, WALL) = range(15)
-NET_SIZE = 15
+ Q_DAMPING, BORE, DRIVING, REACTION, WALL, GAS_DENSITY, GAS_PRESSURE_SLOPE,
+ GAS_HEAT_CAPACITY) = range(18)
+NET_SIZE = 18
 
 # What a landing's run gives (:func:`integrate_many`), by index: status, the last instant and
 # state, the first maximum stroke, the running maxima and quadratures of the samples.
 (STATUS, T_LAST, X_LAST, V_LAST, XH_LAST, VH_LAST, E_LAST, MODE_LAST, MS_FOUND, MS_T, MS_X,
  MS_V, MS_XH, MS_VH, MS_E, FORCE_MAX, T_FORCE_MAX, P_GAS_MAX, P_LOWER_MAX, OVERLOAD_MAX,
  SPOOL_TRAVEL_MAX, SPOOL_SPEED_MAX, RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE,
- ENERGY_RESIDUAL, WORK, ENERGY0, STEPS, SAMPLES, VALVE_FOUND, VALVE_T) = range(34)
-OUT_SIZE = 34
+ ENERGY_RESIDUAL, WORK, ENERGY0, STEPS, SAMPLES, VALVE_FOUND, VALVE_T, X_EXTRA, MS_EXTRA
+ ) = (*range(34), 34, 34 + 5)
+MAX_EXTRA = 5
+"""Room for the physical model's states after the five (lumped.plant.Plant.extra_state_names):
+the last state's at X_EXTRA, the maximum stroke's at MS_EXTRA."""
+OUT_SIZE = MS_EXTRA + MAX_EXTRA
 REYNOLDS_OUT = (RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE)
 """The Reynolds maxima in lumped.passages.PASSAGES' order."""
 
 # Status codes of a landing's run.
 (RUNNING, REACHED_END, BOTTOMED_OUT, STEP_TOO_SMALL, CHATTERS, NOT_FINITE,
- TOO_MANY_STEPS, SPLIT_FAILS) = 0, 1, 2, -1, -2, -3, -4, -5
+ TOO_MANY_STEPS, SPLIT_FAILS, LEAVES_TABLE) = 0, 1, 2, -1, -2, -3, -4, -5, -6
 MAX_SEGMENTS = 5000
 MAX_STEPS = 10_000_000
 EVENT_TOLERANCE = 4.0 * np.finfo(float).eps     # brentq's xtol and rtol in solve_ivp's events
@@ -108,6 +120,14 @@ _annulus_reynolds = compiled(passages.annulus_reynolds,
 _polytropic_pressure = compiled(gas.polytropic_pressure)
 _column_pressure = compiled(gas.column_pressure, polytropic_pressure=_polytropic_pressure)
 _polytropic_energy = compiled(gas.polytropic_energy)
+# The real gas from its table (lumped.gas_table) and lumped.real_gas's energy equation.
+_lookup = compiled(gas_table.lookup_kernel, _hermite=compiled(gas_table._hermite))
+_wall_cooling = compiled(real_gas.wall_cooling_rate_K_s)
+_compression_heating = compiled(real_gas.compression_heating_rate_K_s)
+_heat_flow = compiled(real_gas.heat_flow_kernel, wall_cooling_rate_K_s=_wall_cooling)
+GasProperties = namedtuple("GasProperties", ("pressure_temperature_slope_Pa_K",
+                                             "isochoric_heat_capacity_J_kg_K"))
+"""What lumped.real_gas's kernels read of lumped.real_gas.GasProperties."""
 # The orifice law and the gap law of the physical model, from their own code.
 _ldm_constants = compiled(passages._ldm_constants)
 _ldm_dip = compiled(passages._ldm_dip)
@@ -141,10 +161,12 @@ _gap_drop = compiled(passages.annulus_pressure_drop_parts_kernel,
 
 def cache_folder() -> Path:
     """Where numba caches this module's compiled code: a folder named by the digest of the
-    sources compiled into it (this module, lumped.passages, lumped.gas), in lumped's
+    sources compiled into it (this module, lumped.passages, lumped.gas, lumped.gas_table,
+    lumped.real_gas), in lumped's
     __pycache__ or, where that is not writable, in ~/.cache/hpbuffer."""
     digest = hashlib.sha256()
-    for source in (__file__, passages.__file__, gas.__file__):
+    for source in (__file__, passages.__file__, gas.__file__, gas_table.__file__,
+                   real_gas.__file__):
         digest.update(Path(source).read_bytes())
     name = f"numba-{digest.hexdigest()[:16]}"
     here = Path(__file__).resolve().parent / "__pycache__"
@@ -172,14 +194,20 @@ def parameter_vector(plant: Plant) -> np.ndarray:
                 (holes.inner_holes, holes.flow_hole, holes.spool_holes, holes.one_way_valve)):
             out[d], out[n], out[length] = hole_set.diameter_m, hole_set.count, hole_set.length_m
     out[MEMORY_EXPONENT], out[MEMORY_SHARE] = 2.0, 0.5     # lumped.split.SplitMemory()
+    charge = plant.real_gas
+    if charge is not None:
+        out[REAL_GAS], out[GAS_MASS] = 1.0, charge.mass_kg
+        out[WALL_TEMPERATURE], out[TIME_CONSTANT] = (charge.wall_temperature_K,
+                                                     charge.time_constant_s)
+        out[INTERNAL_ENERGY0] = charge.initial_internal_energy_J_kg
     return out
 
 
 def supports(plant: Plant) -> str:
-    """'' when this engine integrates the plant, else why not (the real gas, compressible oil,
-    an oil inertance, a spline taper)."""
-    if plant.real_gas is not None or plant.oil_chambers is not None:
-        return "the physical model's real gas or compressible oil"
+    """'' when this engine integrates the plant, else why not (compressible oil, an oil
+    inertance, a spline taper)."""
+    if plant.oil_chambers is not None:
+        return "the physical model's compressible oil"
     if plant.inertance_inner_kg_m4 != 0.0 or plant.annulus_inertance_factor != 0.0:
         return "an oil inertance"
     if plant.bore_profile is not None:
@@ -311,10 +339,11 @@ def _group_split(p, geometry, q_total, couette, byproducts):
 
 
 @_jit
-def evaluate(p, x, v, xh, vh, mode, out):
+def evaluate(p, x, v, xh, vh, mode, out, temperature=0.0):
     """The network and the bodies' accelerations at one state in one contact mode into ``out``
     (the indices ACC ...): lumped.network.laminar_network below the polytrope of
-    lumped.network.network, and lumped.dynamics.accelerations without an inertance."""
+    lumped.network.network, and lumped.dynamics.accelerations without an inertance; with the
+    real gas (p[REAL_GAS]) the gas at ``temperature`` (K) from the table (:func:`_real_gas`)."""
     r_i = p[GUIDE_RADIUS]
     s = min(max(x / p[TAPER], 0.0), 1.0)
     r_o = p[BORE_LARGE] + (p[BORE_SMALL] - p[BORE_LARGE]) * s
@@ -323,8 +352,14 @@ def evaluate(p, x, v, xh, vh, mode, out):
     mu = p[VISCOSITY]
     q_couette = _couette(r_i, r_o, vh)
     driving = q_in - p[SPOOL_AREA] * vh - q_couette
-    if p[ORIFICE] == 0.0:
+    if p[REAL_GAS] != 0.0:
+        p1 = _real_gas(p, x, temperature, out)
+    elif p[ORIFICE] == 0.0:
         p1 = _column_pressure(p[P0], p[COLUMN], x, p[POLY_N])
+    else:
+        p1 = _polytropic_pressure(p[P0], p[AREA] * p[COLUMN], p[AREA] * (p[COLUMN] - x),
+                                  p[POLY_N])
+    if p[ORIFICE] == 0.0:
         dp_2n = q_in / p[G_INNER] + p[R2_INNER] * q_in * abs(q_in)
         g_ann = _annulus_conductance(r_i, r_o, length, mu) / p[ANNULUS_FACTOR]
         g_valve = p[G_VALVE] if driving < 0.0 else 0.0
@@ -335,9 +370,7 @@ def evaluate(p, x, v, xh, vh, mode, out):
         wall = _wall_force(r_i, r_o, length, mu, dp_n1, vh)
         q_damping = q_in * p[G_DAMPING] / p[G_INNER]
         dissipation = dp_2n * q_in + dp_n1 * (q1 + q4 + q_valve) - wall * vh
-    else:       # lumped.network.physical_network of rigid oil and the polytrope
-        p1 = _polytropic_pressure(p[P0], p[AREA] * p[COLUMN], p[AREA] * (p[COLUMN] - x),
-                                  p[POLY_N])
+    else:       # lumped.network.physical_network of rigid oil
         byproducts = np.empty(3)
         dp_2n, q_damping, q_flow = _inner_split(p, q_in, byproducts)
         geometry = np.array([r_i, r_o, length, vh])
@@ -368,14 +401,53 @@ def evaluate(p, x, v, xh, vh, mode, out):
 
 
 @_jit
+def _real_gas(p, x, temperature, out):
+    """The real gas's pressure (Pa) at stroke ``x`` (m, rigid oil: its volume A_eff (l_a0 -
+    x)) and ``temperature`` (K) from the table, its density, (dp/dT)_rho and c_v into ``out``
+    (lumped.gas_spring.real_state); outside the table NaN, flagged in p[TABLE_FAILED]."""
+    table = p[TABLE_START:]
+    rho = p[GAS_MASS] / (p[AREA] * (p[COLUMN] - x))
+    pressure = _lookup(table, gas_table.PRESSURE, rho, temperature)
+    out[GAS_DENSITY] = rho
+    out[GAS_PRESSURE_SLOPE] = _lookup(table, gas_table.PRESSURE_TEMPERATURE_SLOPE, rho,
+                                      temperature)
+    out[GAS_HEAT_CAPACITY] = _lookup(table, gas_table.HEAT_CAPACITY, rho, temperature)
+    if math.isnan(pressure):
+        p[TABLE_FAILED] = 1.0
+    return pressure
+
+
+@_jit
+def _gas_temperature(y):
+    """The real gas's temperature state (K), 0 for the five states of the polytrope."""
+    return y[5] if y.shape[0] > 5 else 0.0
+
+
+@_jit
+def evaluate_state(p, y, mode, out):
+    """:func:`evaluate` at the integrator's state ``y``."""
+    evaluate(p, y[0], y[1], y[2], y[3], mode, out, _gas_temperature(y))
+
+
+@_jit
 def _rate(p, y, mode, net, dydt):
-    """dy/dt into ``dydt`` (lumped.dynamics.rhs), the evaluation into ``net``."""
+    """dy/dt into ``dydt`` (lumped.dynamics.rhs; with the real gas its temperature and heat to
+    the wall, lumped.states.extra_rates of rigid oil), the evaluation into ``net``."""
     if not y[0] < p[COLUMN]:     # keeps the power real; the end-of-stroke event stops it
-        dydt[0], dydt[1], dydt[2], dydt[3], dydt[4] = y[1], 0.0, y[3], 0.0, 0.0
+        dydt[:] = 0.0
+        dydt[0], dydt[2] = y[1], y[3]
         return
-    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    evaluate_state(p, y, mode, net)
     dydt[0], dydt[1], dydt[2] = y[1], net[ACC], y[3]
     dydt[3], dydt[4] = net[SPOOL_ACC], net[DISSIPATION]
+    if p[REAL_GAS] != 0.0:
+        properties = GasProperties(net[GAS_PRESSURE_SLOPE], net[GAS_HEAT_CAPACITY])
+        temperature = y[5]
+        volume_rate = -y[1] / (p[COLUMN] - y[0])     # (dV/dt) / V of A_eff (l_a0 - x)
+        dydt[5] = (_compression_heating(properties, net[GAS_DENSITY], temperature, volume_rate)
+                   + _wall_cooling(temperature, p[WALL_TEMPERATURE], p[TIME_CONSTANT]))
+        dydt[6] = _heat_flow(p[GAS_MASS], properties, temperature, p[WALL_TEMPERATURE],
+                             p[TIME_CONSTANT])
 
 
 @_jit
@@ -392,6 +464,18 @@ def stored_energy(p, x):
     """lumped.energy.gas_energy, J."""
     volume0 = p[AREA] * p[COLUMN]
     return _polytropic_energy(p[P0], volume0, p[AREA] * (p[COLUMN] - x), p[POLY_N])
+
+
+@_jit
+def stored_energy_state(p, y):
+    """lumped.energy.stored_energy_J of rigid oil at the integrator's state ``y``, J: the
+    polytrope's :func:`stored_energy`, or the real gas's m (u - u_0) plus the heat it gave the
+    wall (lumped.gas_spring.real_gas_energy_J, u from the table)."""
+    if p[REAL_GAS] == 0.0:
+        return stored_energy(p, y[0])
+    rho = p[GAS_MASS] / (p[AREA] * (p[COLUMN] - y[0]))
+    u = _lookup(p[TABLE_START:], gas_table.INTERNAL_ENERGY, rho, y[5])
+    return p[GAS_MASS] * (u - p[INTERNAL_ENERGY0]) + y[6]
 
 
 @_jit
@@ -422,7 +506,7 @@ def _sample(p, t, y, net, out):
     for k in range(5):
         out[REYNOLDS_OUT[k]] = max(out[REYNOLDS_OUT[k]], reynolds[k])
     balance = (out[ENERGY0] - mechanical_energy(p, y[0], y[1], y[2], y[3])
-               - stored_energy(p, y[0]) - y[4])
+               - stored_energy_state(p, y) - y[4])
     out[ENERGY_RESIDUAL] = max(out[ENERGY_RESIDUAL], abs(balance))
     out[SAMPLES] += 1.0
 
@@ -430,7 +514,7 @@ def _sample(p, t, y, net, out):
 @_jit
 def _sample_state(p, t, y, mode, net, out):
     """Evaluate the network at ``y`` in ``mode`` and fold the sample into ``out``."""
-    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    evaluate_state(p, y, mode, net)
     _sample(p, t, y, net, out)
 
 
@@ -468,7 +552,7 @@ def _watched(k, mode):
 @_jit
 def _dense(y_old, h, q, theta, y):
     """The step's dense output (scipy's RkDenseOutput) at the fraction ``theta`` into ``y``."""
-    for i in range(5):
+    for i in range(y_old.shape[0]):
         acc = 0.0
         power = theta
         for j in range(4):
@@ -482,7 +566,7 @@ def _event_at(p, k, mode, t_old, y_old, h, q, t, y, net):
     """Event ``k``'s function at instant ``t`` of the step (state into ``y``)."""
     _dense(y_old, h, q, (t - t_old) / h, y)
     if k == VALVE_OPENS or k == LEAVES:
-        evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+        evaluate_state(p, y, mode, net)
     return _event_value(p, k, y, mode, net)
 
 
@@ -537,7 +621,7 @@ def _peak_value(p, c, y, mode, net):
         return y[2]
     if c == 3:
         return abs(y[3])
-    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    evaluate_state(p, y, mode, net)
     if c == 0:
         return net[P_LOWER] * p[AREA]
     if c == 1:
@@ -615,7 +699,7 @@ def _step_work(p, mode, y_old, h, q, theta_end, force_start, force_end, v_end, y
     the dense output: the integral of F dx whose trapezoid over the samples the reference takes
     where a landing has no maximum stroke)."""
     _dense(y_old, h, q, 0.5 * theta_end, y)
-    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    evaluate_state(p, y, mode, net)
     middle = net[P_LOWER] * p[AREA] * y[1]
     return theta_end * h / 6.0 * (force_start * y_old[1] + 4.0 * middle + force_end * v_end)
 
@@ -657,7 +741,7 @@ def _initial_step(p, t0, y0, f0, mode, t_bound, max_step, rtol, atol, net):
     interval = t_bound - t0
     h0 = min(h0, interval)
     y1 = y0 + h0 * f0
-    f1 = np.empty(5)
+    f1 = np.empty(y0.shape[0])
     _rate(p, y1, mode, net, f1)
     d2 = _rms((f1 - f0) / scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
@@ -677,7 +761,7 @@ def _next_mode(p, y, event, net):
         y[3] = 0.0
         y[4] += loss
         mode = SEATED if event == SEATS else AT_TOP
-        evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+        evaluate_state(p, y, mode, net)
         return mode if net[REACTION] > 0.0 else FREE
     return FREE
 
@@ -693,12 +777,13 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
         out[i] = -np.inf
     atol = rtol * atol_scale
     y = y_start.copy()
+    n = y.shape[0]
     out[ENERGY0] = mechanical_energy(p, 0.0, y[1], y[2], 0.0)
     net = np.empty(NET_SIZE)
     scratch = np.empty(NET_SIZE)
-    k = np.empty((7, 5))
-    y_new, y_event, f = np.empty(5), np.empty(5), np.empty(5)
-    q = np.empty((5, 4))
+    k = np.empty((7, n))
+    y_new, y_event, f = np.empty(n), np.empty(n), np.empty(n)
+    q = np.empty((n, 4))
     g_old, g_new, roots = np.empty(6), np.empty(6), np.empty(6)
     start, end = np.empty(PEAK_COUNT), np.empty(PEAK_COUNT)
     t = 0.0
@@ -724,26 +809,29 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
                 h = t_new - t
                 k[0] = f
                 for s in range(1, 6):
-                    for i in range(5):
+                    for i in range(n):
                         acc = 0.0
                         for j in range(s):
                             acc += a_tab[s, j] * k[j, i]
                         y_new[i] = y[i] + h * acc
                     _rate(p, y_new, mode, net, k[s])
-                for i in range(5):
+                for i in range(n):
                     acc = 0.0
                     for j in range(6):
                         acc += b_tab[j] * k[j, i]
                     y_new[i] = y[i] + h * acc
                 _rate(p, y_new, mode, net, k[6])
                 norm = 0.0
-                for i in range(5):
+                for i in range(n):
                     err = 0.0
                     for j in range(7):
                         err += e_tab[j] * k[j, i]
                     scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
                     norm += (h * err / scale) ** 2
-                norm = math.sqrt(norm / 5.0)
+                norm = math.sqrt(norm / n)
+                if p[TABLE_FAILED] != 0.0:
+                    status = LEAVES_TABLE
+                    break
                 if norm < 1.0:
                     factor = 10.0 if norm == 0.0 else min(10.0, 0.9 * norm ** -0.2)
                     if rejected:
@@ -755,7 +843,7 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
             if status != RUNNING:
                 break
             out[STEPS] += 1.0
-            for i in range(5):
+            for i in range(n):
                 if not math.isfinite(y_new[i]):
                     status = NOT_FINITE
             if p[SPLIT_FAILED] != 0.0:
@@ -763,7 +851,7 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
             if status != RUNNING:
                 break
             # dense output of the step: Q = K^T P
-            for i in range(5):
+            for i in range(n):
                 for j in range(4):
                     acc = 0.0
                     for s in range(7):
@@ -802,15 +890,14 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
                 _dense(y, h, q, (roots[e] - t) / h, y_event)
                 if e == MAX_STROKE and out[MS_FOUND] == 0.0:
                     out[MS_FOUND], out[MS_T] = 1.0, roots[e]
-                    for i in range(5):
-                        out[MS_X + i] = y_event[i]
+                    _store_state(y_event, out, MS_X, MS_EXTRA)
                 if e == VALVE_OPENS and out[VALVE_FOUND] == 0.0:
                     out[VALVE_FOUND], out[VALVE_T] = 1.0, roots[e]
                 _sample_state(p, roots[e], y_event, mode, scratch, out)
             if first_terminal >= 0:
                 theta_end = (t_terminal - t) / h
                 _dense(y, h, q, theta_end, y_new)
-                evaluate(p, y_new[0], y_new[1], y_new[2], y_new[3], mode, net)
+                evaluate_state(p, y_new, mode, net)
                 _peak_values(p, y_new, mode, net, end)
                 _locate_peaks(p, mode, t, y, h, q, theta_end, start, end, out, y_event,
                               scratch)
@@ -843,19 +930,30 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
     else:
         status = CHATTERS
     out[STATUS], out[T_LAST], out[MODE_LAST] = status, t, mode
-    for i in range(5):
-        out[X_LAST + i] = y[i]
+    _store_state(y, out, X_LAST, X_EXTRA)
 
 
 @_jit
-def integrate_many(params, y_start, modes, t_end, rtol, max_step, a_tab, b_tab, e_tab, p_tab,
-                   atol_scale):
-    """Every landing of the batch (one row of ``params`` and ``y_start`` each); the OUT_SIZE
-    results of each, one row per landing."""
+def _store_state(y, out, first, first_extra):
+    """State ``y`` into ``out``: its five at ``first``, the physical model's at
+    ``first_extra``."""
+    for i in range(5):
+        out[first + i] = y[i]
+    for i in range(5, y.shape[0]):
+        out[first_extra + i - 5] = y[i]
+
+
+@_jit
+def integrate_many(params, table, y_start, modes, t_end, rtol, max_step, a_tab, b_tab, e_tab,
+                   p_tab, atol_scale):
+    """Every landing of the batch (one row of ``params`` and ``y_start`` each, the same state
+    size; ``table``: the real gas's, :mod:`lumped.gas_table`, or empty); the OUT_SIZE results
+    of each, one row per landing."""
     n = params.shape[0]
     out = np.empty((n, OUT_SIZE))
     for i in range(n):
-        integrate_landing(params[i], y_start[i], modes[i], t_end[i], rtol[i], max_step[i],
+        p = np.concatenate((params[i], table))
+        integrate_landing(p, y_start[i], modes[i], t_end[i], rtol[i], max_step[i],
                           a_tab, b_tab, e_tab, p_tab, atol_scale, out[i])
     return out
 
