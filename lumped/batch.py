@@ -180,11 +180,11 @@ def prepare_compiled(buffer: BufferParameters, keywords: dict) -> CompiledCase |
                         float(kw["t_end"]), float(rtol), float(max_step))
 
 
-def real_gas_table(cases: list[CompiledCase]) -> np.ndarray:
-    """The nitrogen table (:mod:`lumped.gas_table`) that covers every real-gas case's charge
+def real_gas_table(plants: list[Plant]) -> np.ndarray:
+    """The nitrogen table (:mod:`lumped.gas_table`) that covers every real-gas plant's charge
     from touchdown to past its end of stroke (rigid oil: the gas volume A_eff (l_a0 - x));
-    empty when no case has the real gas."""
-    charged = [c.plant for c in cases if c.plant.real_gas is not None]
+    empty when no plant has the real gas."""
+    charged = [plant for plant in plants if plant.real_gas is not None]
     if not charged:
         return np.empty(0)
     gas_table = importlib.import_module("lumped.gas_table")
@@ -207,7 +207,7 @@ def run_compiled(cases: list[CompiledCase], keep_errors: bool) -> list[dict]:
         group = [cases[i] for i in rows]
         out[rows] = compiled.integrate_many(
             np.array([compiled.parameter_vector(c.plant) for c in group]),
-            real_gas_table(group), np.array([c.y0 for c in group]),
+            real_gas_table([c.plant for c in group]), np.array([c.y0 for c in group]),
             np.array([codes[SpoolMode(c.mode).value] for c in group], dtype=np.int64),
             np.array([c.t_end for c in group]), np.array([c.rtol for c in group]),
             np.array([c.max_step for c in group]), *compiled.tableau(),

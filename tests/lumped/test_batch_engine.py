@@ -28,8 +28,9 @@ import pytest
 import lumped
 from lumped import compiled
 from lumped.batch import ERROR_COLUMN, prepare_compiled, simulate_many
-from lumped.dynamics import SpoolMode, accelerations, impact
-from lumped.energy import gas_energy, mechanical_energy
+from lumped.batch import real_gas_table
+from lumped.dynamics import SpoolMode, accelerations, impact, rhs
+from lumped.energy import gas_energy, mechanical_energy, stored_energy_J
 from lumped.network import network
 from lumped.fit import PHYSICAL_FITTED
 from lumped.plant import build_plant
@@ -64,6 +65,16 @@ def orifice_buffer(buffer):
     physical = lumped.load_buffer(PHYSICAL_PATH)
     return buffer.with_values({("passages", "law"): "orifice", **{
         key: getattr(getattr(physical, key[0]), key[1]) for key in PHYSICAL_FITTED}})
+
+
+@pytest.fixture(scope="module")
+def real_gas_buffer(orifice_buffer):
+    """The orifice law with the real gas of data/buffer_physical.toml and rigid oil (its
+    [gas] model, thermal time constant and wall temperature; the physical file without its
+    compressible oil)."""
+    physical = lumped.load_buffer(PHYSICAL_PATH)
+    return orifice_buffer.with_values({("gas", key): getattr(physical.gas, key) for key in (
+        "model", "thermal_time_constant_s", "wall_temperature_K")})
 
 
 def random_cases(buffer, count: int, seed: int) -> pd.DataFrame:
@@ -302,11 +313,11 @@ def test_bad_rows_get_the_reference_error(buffer):
 
 
 def test_rows_the_compiled_engine_does_not_take(buffer):
-    """The physical model's real gas and compressible oil, RK4, locate_peaks=False: 'auto' runs
+    """The physical model's compressible oil, RK4, locate_peaks=False: 'auto' runs
     them by the reference path,
     'compiled' refuses them naming the row; an unknown engine is refused."""
     physical = lumped.load_buffer(PHYSICAL_PATH)
-    assert "real gas or compressible oil" in prepare_compiled(physical, {"v0": 3.0})
+    assert "compressible oil" in prepare_compiled(physical, {"v0": 3.0})
     assert "RK4" in prepare_compiled(buffer, {"method": "RK4"})
     assert "locate_peaks" in prepare_compiled(buffer, {"locate_peaks": False})
     cases = pd.DataFrame({"v0": [3.0, 3.0], "method": ["LSODA", "RK4"]}, index=[10, 11])
@@ -317,3 +328,72 @@ def test_rows_the_compiled_engine_does_not_take(buffer):
     assert auto.loc[11, "stroke_max_m"] == rk4.stroke_max_m
     with pytest.raises(lumped.ParameterError, match="engine"):
         simulate_many(buffer, cases, engine="gpu")
+
+
+TABLE_ACCURACY = 1e-6
+"""The real gas from lumped.gas_table (1e-7 of each property) against CoolProp's, with the
+margin of the terms that cancel in the bodies' forces."""
+
+
+def real_gas_vector(plant):
+    """The integrator's vector of a real-gas plant: its parameters and the batch's table."""
+    return np.concatenate([compiled.parameter_vector(plant), real_gas_table([plant])])
+
+
+def test_compiled_real_gas_rates_match_the_scalar_rhs(real_gas_buffer):
+    """The seven rates (the bodies, the dissipation, the gas's temperature and heat to the
+    wall: lumped.dynamics.rhs with lumped.states.extra_rates, CoolProp's gas) from the
+    compiled engine's table, at random states in every contact mode, and the stored energy
+    (lumped.energy.stored_energy_J)."""
+    rng = np.random.default_rng(41)
+    plant = build_plant(real_gas_buffer, mass_kg=22000.0)
+    p = real_gas_vector(plant)
+    net, rates = np.empty(compiled.NET_SIZE), np.empty(7)
+    for _ in range(150):
+        y = np.array([rng.uniform(0.0, 0.21), rng.uniform(-3.0, 6.0),
+                      rng.uniform(0.0, plant.spool_travel_m), rng.uniform(-2.0, 2.0),
+                      rng.uniform(0.0, 1e5), rng.uniform(280.0, 800.0),
+                      rng.uniform(0.0, 1e4)])
+        for code, mode in MODES.items():
+            compiled._rate(p, y, code, net, rates)
+            expected = rhs(plant, mode)(0.0, y)
+            force = abs(net[compiled.P_LOWER]) * plant.area_m2
+            scales = (0.0, force / plant.mass_spool_kg, 0.0, force / plant.mass_spool_kg, 0.0,
+                      0.0, 0.0)
+            for index, value in enumerate(expected):
+                assert rates[index] == pytest.approx(
+                    value, rel=TABLE_ACCURACY, abs=TABLE_ACCURACY * scales[index]), index
+        energy = stored_energy_J(plant, y)
+        scale = plant.real_gas.mass_kg * 745.0 * y[5]       # m c_v T
+        assert abs(compiled.stored_energy_state(p, y) - energy) <= TABLE_ACCURACY * scale
+    assert p[compiled.TABLE_FAILED] == 0.0 and p[compiled.SPLIT_FAILED] == 0.0
+
+
+def test_compiled_real_gas_landings_agree_with_simulate(real_gas_buffer):
+    """10 random landings of the real gas with rigid oil (orifice law; rtol 1e-7, simulate's
+    for the physical model), the fast tier's share of the slow test's 200."""
+    cases = random_cases(real_gas_buffer, 10, seed=19)
+    assert_agree(simulate_many(real_gas_buffer, cases, engine="compiled"),
+                 simulate_many(real_gas_buffer, cases, engine="reference"), cases)
+
+
+@pytest.mark.slow
+def test_200_random_real_gas_landings_agree_with_simulate(real_gas_buffer):
+    """Issue 15, acceptance 1, for the real gas with rigid oil (the physical file's gas and
+    passages without its compressible oil)."""
+    cases = random_cases(real_gas_buffer, 200, seed=2017)
+    fast = simulate_many(real_gas_buffer, cases, engine="compiled")
+    ref = simulate_many(real_gas_buffer, cases, engine="reference")
+    assert fast["bottomed_out"].any() and not fast["bottomed_out"].all()
+    assert_agree(fast, ref, cases)
+
+
+def test_a_landing_that_leaves_the_gas_table_fails_clearly(real_gas_buffer, monkeypatch):
+    """A table too small for the landing (its smallest volume 5x the end of stroke's) stops
+    the landing with an error that names the table, and 'auto' keeps the row's error."""
+    monkeypatch.setattr(lumped.gas_table, "END_VOLUME_FACTOR", 5.0)
+    cases = pd.DataFrame({"v0": [4.0]})
+    out = simulate_many(real_gas_buffer, cases, engine="compiled")
+    assert "left its table" in out[ERROR_COLUMN].iloc[0]
+    with pytest.raises(lumped.IntegrationError, match="table"):
+        simulate_many(real_gas_buffer, cases, engine="compiled", keep_errors=False)
