@@ -38,7 +38,7 @@ import numba
 import numpy as np
 from scipy.integrate import RK45
 
-from lumped import gas, gas_table, passages, real_gas
+from lumped import gas, gas_table, oil, passages, real_gas
 from lumped.integration import CONTACT_MARGIN_M
 from lumped.plant import Plant
 
@@ -58,12 +58,14 @@ slots of the splits' warm start (lumped.split.SplitMemory) and of a failed split
  ANNULUS_L0, SPRING, PRELOAD, TRAVEL, VISCOSITY, DENSITY, STROKE_END, D_DAMPING, N_DAMPING,
  D_FLOW, N_FLOW, D_SPOOL, N_SPOOL, D_VALVE, N_VALVE, ORIFICE, L_DAMPING, L_FLOW, L_SPOOL,
  L_VALVE, MEMORY_FLOW, MEMORY_DROP, MEMORY_EXPONENT, MEMORY_SHARE, SPLIT_FAILED,
- REAL_GAS, GAS_MASS, WALL_TEMPERATURE, TIME_CONSTANT, INTERNAL_ENERGY0, TABLE_FAILED
- ) = range(len(PARAMETER_FIELDS) + 16)
-PARAMETER_SIZE = TABLE_FAILED + 1
+ REAL_GAS, GAS_MASS, WALL_TEMPERATURE, TIME_CONSTANT, INTERNAL_ENERGY0, TABLE_FAILED,
+ OIL, OIL_OFFSET, K_OIL, AIR_FRACTION, OIL_REFERENCE_PRESSURE, OIL_DENSITY, LOWER_VOLUME0,
+ INNER_VOLUME0, UPPER_VOLUME0, OIL_P0) = range(len(PARAMETER_FIELDS) + 26)
+PARAMETER_SIZE = OIL_P0 + 1
 """After SPLIT_FAILED: the real gas (REAL_GAS a flag, the charge's mass, the wall's
-temperature, tau, u at touchdown; lumped.gas_spring.RealGasCharge) and the slot of a state
-outside the gas's table. The integrator's vector is the landing's parameter vector followed
+temperature, tau, u at touchdown; lumped.gas_spring.RealGasCharge), the slot of a state
+outside the gas's table, and compressible oil (OIL a flag, the index of its first state P2,
+lumped.chambers.OilChambers' fields). The integrator's vector is the landing's parameter vector followed
 by the batch's table of nitrogen (:mod:`lumped.gas_table`; empty without the real gas)."""
 TABLE_START = PARAMETER_SIZE
 
@@ -74,8 +76,9 @@ MODE_NAMES = ("seated", "free", "at_top")
 # What one evaluation gives (:func:`evaluate`), by index.
 (ACC, SPOOL_ACC, DISSIPATION, P_LOWER, P_INNER, P_UPPER, Q_IN, Q_SPOOL, Q_ANNULUS, Q_VALVE,
  Q_DAMPING, BORE, DRIVING, REACTION, WALL, GAS_DENSITY, GAS_PRESSURE_SLOPE,
- GAS_HEAT_CAPACITY) = range(18)
-NET_SIZE = 18
+ GAS_HEAT_CAPACITY, Q_FLOW, GAS_STIFFNESS, GAS_HEATING, MASS_LOWER_INNER, MASS_INNER_UPPER
+ ) = range(23)
+NET_SIZE = 23
 
 # What a landing's run gives (:func:`integrate_many`), by index: status, the last instant and
 # state, the first maximum stroke, the running maxima and quadratures of the samples.
@@ -126,7 +129,18 @@ _wall_cooling = compiled(real_gas.wall_cooling_rate_K_s)
 _compression_heating = compiled(real_gas.compression_heating_rate_K_s)
 _heat_flow = compiled(real_gas.heat_flow_kernel, wall_cooling_rate_K_s=_wall_cooling)
 GasProperties = namedtuple("GasProperties", ("pressure_temperature_slope_Pa_K",
-                                             "isochoric_heat_capacity_J_kg_K"))
+                                             "isochoric_heat_capacity_J_kg_K",
+                                             "pressure_density_slope_Pa_m3_kg"))
+_isentropic_slope = compiled(real_gas.isentropic_pressure_density_slope_Pa_m3_kg)
+# Compressible oil's equation of state (lumped.oil's kernels).
+_air_fraction = compiled(oil.air_volume_fraction_kernel)
+_bulk_modulus = compiled(oil.effective_bulk_modulus_kernel,
+                         air_volume_fraction_kernel=_air_fraction)
+_specific_volume = compiled(oil.specific_volume_kernel)
+_specific_enthalpy = compiled(oil.specific_enthalpy_kernel)
+_compression_energy = compiled(oil.compression_energy_kernel,
+                               specific_enthalpy_kernel=_specific_enthalpy,
+                               specific_volume_kernel=_specific_volume)
 """What lumped.real_gas's kernels read of lumped.real_gas.GasProperties."""
 # The orifice law and the gap law of the physical model, from their own code.
 _ldm_constants = compiled(passages._ldm_constants)
@@ -162,11 +176,11 @@ _gap_drop = compiled(passages.annulus_pressure_drop_parts_kernel,
 def cache_folder() -> Path:
     """Where numba caches this module's compiled code: a folder named by the digest of the
     sources compiled into it (this module, lumped.passages, lumped.gas, lumped.gas_table,
-    lumped.real_gas), in lumped's
+    lumped.real_gas, lumped.oil), in lumped's
     __pycache__ or, where that is not writable, in ~/.cache/hpbuffer."""
     digest = hashlib.sha256()
     for source in (__file__, passages.__file__, gas.__file__, gas_table.__file__,
-                   real_gas.__file__):
+                   real_gas.__file__, oil.__file__):
         digest.update(Path(source).read_bytes())
     name = f"numba-{digest.hexdigest()[:16]}"
     here = Path(__file__).resolve().parent / "__pycache__"
@@ -200,6 +214,14 @@ def parameter_vector(plant: Plant) -> np.ndarray:
         out[WALL_TEMPERATURE], out[TIME_CONSTANT] = (charge.wall_temperature_K,
                                                      charge.time_constant_s)
         out[INTERNAL_ENERGY0] = charge.initial_internal_energy_J_kg
+    chambers = plant.oil_chambers
+    if chambers is not None:
+        out[OIL], out[OIL_OFFSET] = 1.0, 5 + (2 if charge is not None else 0)
+        (out[K_OIL], out[AIR_FRACTION], out[OIL_REFERENCE_PRESSURE], out[OIL_DENSITY],
+         out[LOWER_VOLUME0], out[INNER_VOLUME0], out[UPPER_VOLUME0], out[OIL_P0]) = (
+            chambers.bulk_modulus_Pa, chambers.air_fraction, chambers.reference_pressure_Pa,
+            chambers.density_kg_m3, chambers.lower_volume0_m3, chambers.inner_volume0_m3,
+            chambers.upper_volume0_m3, chambers.initial_pressure_Pa)
     return out
 
 
@@ -218,7 +240,7 @@ def supports(plant: Plant) -> str:
 SPLIT_TOLERANCE = 1e-13          # lumped.split.SPLIT_TOLERANCE
 SPLIT_MAX_ITERATIONS = 200       # lumped.split.SPLIT_MAX_ITERATIONS
 SHARP_EDGE_DISCHARGE_COEFFICIENT = 0.6   # lumped.split: a first guess of the drop only
-INNER, GROUP = 0, 1              # the two splits' residuals (:func:`_split_residual`)
+INNER, GROUP, GAP = 0, 1, 2      # the splits' residuals (:func:`_split_residual`)
 
 
 @_jit
@@ -244,6 +266,9 @@ def _split_residual(p, kind, x, geometry, target, byproducts):
         return math.log(total) - target, drop * slope / total
     drop, drop_slope, friction = _gap_drop(x, geometry[0], geometry[1], geometry[2],
                                            p[DENSITY], p[VISCOSITY], geometry[3])
+    if kind == GAP:
+        byproducts[0], byproducts[1], byproducts[2] = drop, 0.0, friction
+        return drop - target, drop_slope
     q_spool, spool_slope = _hole_flow(p, D_SPOOL, L_SPOOL, N_SPOOL, drop)
     q_valve, valve_slope = 0.0, 0.0
     if drop < 0.0:                                    # lumped.split.valve_flow
@@ -339,11 +364,15 @@ def _group_split(p, geometry, q_total, couette, byproducts):
 
 
 @_jit
-def evaluate(p, x, v, xh, vh, mode, out, temperature=0.0):
+def evaluate(p, x, v, xh, vh, mode, out, temperature=0.0, p_lower_state=0.0,
+             p_inner_state=0.0, gas_volume=0.0):
     """The network and the bodies' accelerations at one state in one contact mode into ``out``
     (the indices ACC ...): lumped.network.laminar_network below the polytrope of
     lumped.network.network, and lumped.dynamics.accelerations without an inertance; with the
-    real gas (p[REAL_GAS]) the gas at ``temperature`` (K) from the table (:func:`_real_gas`)."""
+    real gas (p[REAL_GAS]) the gas at ``temperature`` (K) from the table (:func:`_real_gas`);
+    with compressible oil (p[OIL]) the chambers' pressures and the gas volume are the states
+    ``p_lower_state``, ``p_inner_state`` (Pa), ``gas_volume`` (m^3) and every passage carries
+    the flow of its own drop (:func:`_pressure_driven`)."""
     r_i = p[GUIDE_RADIUS]
     s = min(max(x / p[TAPER], 0.0), 1.0)
     r_o = p[BORE_LARGE] + (p[BORE_SMALL] - p[BORE_LARGE]) * s
@@ -352,14 +381,22 @@ def evaluate(p, x, v, xh, vh, mode, out, temperature=0.0):
     mu = p[VISCOSITY]
     q_couette = _couette(r_i, r_o, vh)
     driving = q_in - p[SPOOL_AREA] * vh - q_couette
+    volume = p[AREA] * (p[COLUMN] - x) if p[OIL] == 0.0 else gas_volume
     if p[REAL_GAS] != 0.0:
-        p1 = _real_gas(p, x, temperature, out)
+        p1 = _real_gas(p, volume, temperature, out)
+    elif p[OIL] != 0.0:
+        p1 = _polytropic_pressure(p[P0], p[AREA] * p[COLUMN], volume, p[POLY_N])
+        out[GAS_STIFFNESS], out[GAS_HEATING] = p[POLY_N] * p1 / volume, 0.0
     elif p[ORIFICE] == 0.0:
         p1 = _column_pressure(p[P0], p[COLUMN], x, p[POLY_N])
     else:
         p1 = _polytropic_pressure(p[P0], p[AREA] * p[COLUMN], p[AREA] * (p[COLUMN] - x),
                                   p[POLY_N])
-    if p[ORIFICE] == 0.0:
+    if p[OIL] != 0.0:
+        p_lower, p_inner = p_lower_state, p_inner_state
+        dissipation, wall, q_damping, q_flow, q1, q4, q_valve = _pressure_driven(
+            p, p_lower, p_inner, p1, r_i, r_o, length, vh, q_couette, out)
+    elif p[ORIFICE] == 0.0:
         dp_2n = q_in / p[G_INNER] + p[R2_INNER] * q_in * abs(q_in)
         g_ann = _annulus_conductance(r_i, r_o, length, mu) / p[ANNULUS_FACTOR]
         g_valve = p[G_VALVE] if driving < 0.0 else 0.0
@@ -369,6 +406,7 @@ def evaluate(p, x, v, xh, vh, mode, out, temperature=0.0):
         q_valve = g_valve * dp_n1
         wall = _wall_force(r_i, r_o, length, mu, dp_n1, vh)
         q_damping = q_in * p[G_DAMPING] / p[G_INNER]
+        q_flow = q_in - q_damping
         dissipation = dp_2n * q_in + dp_n1 * (q1 + q4 + q_valve) - wall * vh
     else:       # lumped.network.physical_network of rigid oil
         byproducts = np.empty(3)
@@ -378,8 +416,9 @@ def evaluate(p, x, v, xh, vh, mode, out, temperature=0.0):
                                                         q_couette, byproducts)
         wall = _wall_force(r_i, r_o, length, mu, friction, vh)
         dissipation = dp_2n * (q_damping + q_flow) + dp_n1 * (q1 + q4 + q_valve) - wall * vh
-    p_inner = p1 + dp_n1
-    p_lower = p_inner + dp_2n
+    if p[OIL] == 0.0:
+        p_inner = p1 + dp_n1
+        p_lower = p_inner + dp_2n
     m, m_h, g = p[MASS_BODY], p[MASS_SPOOL], p[GRAVITY]
     f_body = (m + m_h) * g - p_lower * p[AREA]
     f_spool = ((p_inner - p1) * p[SPOOL_AREA] - m_h * g - p[SPRING] * (p[PRELOAD] + xh) + wall)
@@ -396,22 +435,98 @@ def evaluate(p, x, v, xh, vh, mode, out, temperature=0.0):
     out[DISSIPATION] = dissipation
     out[P_LOWER], out[P_INNER], out[P_UPPER] = p_lower, p_inner, p1
     out[Q_IN], out[Q_SPOOL], out[Q_ANNULUS], out[Q_VALVE] = q_in, q1, q4, q_valve
-    out[Q_DAMPING] = q_damping
+    out[Q_DAMPING], out[Q_FLOW] = q_damping, q_flow
     out[BORE], out[DRIVING], out[REACTION], out[WALL] = r_o, driving, reaction, wall
 
 
 @_jit
-def _real_gas(p, x, temperature, out):
-    """The real gas's pressure (Pa) at stroke ``x`` (m, rigid oil: its volume A_eff (l_a0 -
-    x)) and ``temperature`` (K) from the table, its density, (dp/dT)_rho and c_v into ``out``
-    (lumped.gas_spring.real_state); outside the table NaN, flagged in p[TABLE_FAILED]."""
+def _oil_volume(p, pressure):
+    """v(p) of the oil with its air, m^3/kg (lumped.chambers.specific_volume)."""
+    return _specific_volume(pressure, p[K_OIL], p[AIR_FRACTION], p[OIL_REFERENCE_PRESSURE],
+                            p[OIL_DENSITY])
+
+
+@_jit
+def _oil_modulus(p, pressure):
+    """K_eff(p) of the oil with its air, Pa (lumped.chambers.bulk_modulus)."""
+    return _bulk_modulus(pressure, p[K_OIL], p[AIR_FRACTION], p[OIL_REFERENCE_PRESSURE])
+
+
+@_jit
+def _oil_enthalpy(p, pressure):
+    """h(p) - h(p_ref), J/kg (lumped.chambers.specific_enthalpy)."""
+    return _specific_enthalpy(pressure, p[K_OIL], p[AIR_FRACTION], p[OIL_REFERENCE_PRESSURE],
+                              p[OIL_DENSITY])
+
+
+@_jit
+def _mass_flow(p, q, p_from, p_to):
+    """lumped.chambers.passage_mass_flow: rho(p_upstream) Q, kg/s."""
+    return q / _oil_volume(p, p_from if q >= 0.0 else p_to)
+
+
+@_jit
+def _pressure_driven(p, p2, pn, p1, r_i, r_o, length, vh, q_couette, out):
+    """lumped.network._pressure_driven_flows and _compressible_dissipation: each passage's
+    flow at its own drop, the mass flows P2 -> Pn and Pn -> P1 into ``out`` and (dissipation,
+    wall force, Q3, Q21, Q1, Q4, Q22)."""
+    dp_2n, dp_n1 = p2 - pn, pn - p1
+    mu = p[VISCOSITY]
+    g_ann = _annulus_conductance(r_i, r_o, length, mu)
+    if p[ORIFICE] == 0.0:
+        g_valve = p[G_VALVE] if dp_n1 < 0.0 else 0.0
+        q_damping = p[G_DAMPING] * dp_2n
+        q_flow = p[G_INNER] * dp_2n - q_damping
+        q1, q4, q_valve = p[G_SPOOL] * dp_n1, g_ann * dp_n1 + q_couette, g_valve * dp_n1
+        friction = dp_n1
+    else:
+        q_damping = _hole_flow(p, D_DAMPING, L_DAMPING, N_DAMPING, dp_2n)[0]
+        q_flow = _hole_flow(p, D_FLOW, L_FLOW, N_FLOW, dp_2n)[0]
+        q1 = _hole_flow(p, D_SPOOL, L_SPOOL, N_SPOOL, dp_n1)[0]
+        q_valve = _hole_flow(p, D_VALVE, L_VALVE, N_VALVE, dp_n1)[0] if dp_n1 < 0.0 else 0.0
+        q4 = _gap_flow(p, r_i, r_o, length, vh, dp_n1, q_couette, g_ann)
+        friction = _friction_drop(q4, r_i, r_o, length, p[DENSITY], mu, vh)[0]
+    wall = _wall_force(r_i, r_o, length, mu, friction, vh)
+    m_2n = _mass_flow(p, q_damping + q_flow, p2, pn)
+    m_n1 = _mass_flow(p, q1 + q_valve, pn, p1) + _mass_flow(p, q4, pn, p1)
+    out[MASS_LOWER_INNER], out[MASS_INNER_UPPER] = m_2n, m_n1
+    dissipation = (m_2n * (_oil_enthalpy(p, p2) - _oil_enthalpy(p, pn))
+                   + m_n1 * (_oil_enthalpy(p, pn) - _oil_enthalpy(p, p1)) - wall * vh)
+    return dissipation, wall, q_damping, q_flow, q1, q4, q_valve
+
+
+@_jit
+def _gap_flow(p, r_i, r_o, length, vh, dp, couette, conductance):
+    """lumped.split.gap_flow: the annulus' flow (m^3/s) at the drop ``dp`` (Pa), the root of
+    its drop law in the same bracket from the laminar annulus' guess."""
+    geometry = np.array([r_i, r_o, length, vh])
+    byproducts = np.empty(3)
+    lo = min(0.0, couette) + conductance * min(dp, 0.0)
+    hi = max(0.0, couette) + conductance * max(dp, 0.0)
+    return _monotone_root(p, GAP, geometry, dp, lo, hi, conductance * dp + couette, hi - lo,
+                          byproducts)
+
+
+@_jit
+def _real_gas(p, volume, temperature, out):
+    """The real gas's pressure (Pa) at ``volume`` (m^3) and ``temperature`` (K) from the table;
+    its density, (dp/dT)_rho, c_v and, with compressible oil, its stiffness and heating (a, b
+    of lumped.gas_spring) into ``out`` (lumped.gas_spring.real_state); outside the table NaN,
+    flagged in p[TABLE_FAILED]."""
     table = p[TABLE_START:]
-    rho = p[GAS_MASS] / (p[AREA] * (p[COLUMN] - x))
+    rho = p[GAS_MASS] / volume
     pressure = _lookup(table, gas_table.PRESSURE, rho, temperature)
     out[GAS_DENSITY] = rho
     out[GAS_PRESSURE_SLOPE] = _lookup(table, gas_table.PRESSURE_TEMPERATURE_SLOPE, rho,
                                       temperature)
     out[GAS_HEAT_CAPACITY] = _lookup(table, gas_table.HEAT_CAPACITY, rho, temperature)
+    if p[OIL] != 0.0:
+        properties = GasProperties(out[GAS_PRESSURE_SLOPE], out[GAS_HEAT_CAPACITY],
+                                   _lookup(table, gas_table.PRESSURE_DENSITY_SLOPE, rho,
+                                           temperature))
+        out[GAS_STIFFNESS] = rho * _isentropic_slope(properties, rho, temperature) / volume
+        out[GAS_HEATING] = out[GAS_PRESSURE_SLOPE] * _wall_cooling(
+            temperature, p[WALL_TEMPERATURE], p[TIME_CONSTANT])
     if math.isnan(pressure):
         p[TABLE_FAILED] = 1.0
     return pressure
@@ -426,7 +541,12 @@ def _gas_temperature(y):
 @_jit
 def evaluate_state(p, y, mode, out):
     """:func:`evaluate` at the integrator's state ``y``."""
-    evaluate(p, y[0], y[1], y[2], y[3], mode, out, _gas_temperature(y))
+    if p[OIL] == 0.0:
+        evaluate(p, y[0], y[1], y[2], y[3], mode, out, _gas_temperature(y))
+        return
+    o = int(p[OIL_OFFSET])
+    evaluate(p, y[0], y[1], y[2], y[3], mode, out, _gas_temperature(y), y[o], y[o + 1],
+             y[o + 2])
 
 
 @_jit
@@ -440,14 +560,37 @@ def _rate(p, y, mode, net, dydt):
     evaluate_state(p, y, mode, net)
     dydt[0], dydt[1], dydt[2] = y[1], net[ACC], y[3]
     dydt[3], dydt[4] = net[SPOOL_ACC], net[DISSIPATION]
-    if p[REAL_GAS] != 0.0:
-        properties = GasProperties(net[GAS_PRESSURE_SLOPE], net[GAS_HEAT_CAPACITY])
-        temperature = y[5]
+    if p[OIL] != 0.0:
+        volume_rate = _oil_rates(p, y, net, dydt) / y[int(p[OIL_OFFSET]) + 2]
+    else:
         volume_rate = -y[1] / (p[COLUMN] - y[0])     # (dV/dt) / V of A_eff (l_a0 - x)
+    if p[REAL_GAS] != 0.0:
+        properties = GasProperties(net[GAS_PRESSURE_SLOPE], net[GAS_HEAT_CAPACITY], 0.0)
+        temperature = y[5]
         dydt[5] = (_compression_heating(properties, net[GAS_DENSITY], temperature, volume_rate)
                    + _wall_cooling(temperature, p[WALL_TEMPERATURE], p[TIME_CONSTANT]))
         dydt[6] = _heat_flow(p[GAS_MASS], properties, temperature, p[WALL_TEMPERATURE],
                              p[TIME_CONSTANT])
+
+
+@_jit
+def _oil_rates(p, y, net, dydt):
+    """lumped.states.extra_rates of compressible oil: dP2/dt, dPn/dt, dV_g/dt into ``dydt``
+    (lumped.chambers.pressure_rate, gas_volume_rate); returns dV_g/dt (m^3/s)."""
+    o = int(p[OIL_OFFSET])
+    x, v, xh, vh = y[0], y[1], y[2], y[3]
+    p2, pn, p1 = y[o], y[o + 1], net[P_UPPER]
+    lower = p[LOWER_VOLUME0] - p[AREA] * x
+    inner = p[INNER_VOLUME0] + p[SPOOL_AREA] * xh
+    upper_oil = p[UPPER_VOLUME0] - p[SPOOL_AREA] * xh - y[o + 2]
+    m_2n, m_n1 = net[MASS_LOWER_INNER], net[MASS_INNER_UPPER]
+    dydt[o] = _oil_modulus(p, p2) / lower * (-m_2n * _oil_volume(p, p2) + p[AREA] * v)
+    dydt[o + 1] = _oil_modulus(p, pn) / inner * ((m_2n - m_n1) * _oil_volume(p, pn)
+                                                  - p[SPOOL_AREA] * vh)
+    compliance = upper_oil / _oil_modulus(p, p1)
+    dydt[o + 2] = ((-p[SPOOL_AREA] * vh - m_n1 * _oil_volume(p, p1)
+                    + compliance * net[GAS_HEATING]) / (1.0 + net[GAS_STIFFNESS] * compliance))
+    return dydt[o + 2]
 
 
 @_jit
@@ -467,15 +610,36 @@ def stored_energy(p, x):
 
 
 @_jit
-def stored_energy_state(p, y):
-    """lumped.energy.stored_energy_J of rigid oil at the integrator's state ``y``, J: the
-    polytrope's :func:`stored_energy`, or the real gas's m (u - u_0) plus the heat it gave the
-    wall (lumped.gas_spring.real_gas_energy_J, u from the table)."""
+def stored_energy_state(p, y, p_upper):
+    """lumped.energy.stored_energy_J at the integrator's state ``y`` (``p_upper``: the gas's
+    pressure there, Pa), J: the polytrope's :func:`stored_energy`, or the real gas's
+    m (u - u_0) plus the heat it gave the wall (lumped.gas_spring.real_gas_energy_J, u from
+    the table); with compressible oil the gas at its volume state and the oil's compression
+    energy (lumped.chambers.oil_energy_J)."""
+    if p[OIL] == 0.0:
+        if p[REAL_GAS] == 0.0:
+            return stored_energy(p, y[0])
+        volume = p[AREA] * (p[COLUMN] - y[0])
+    else:
+        volume = y[int(p[OIL_OFFSET]) + 2]
     if p[REAL_GAS] == 0.0:
-        return stored_energy(p, y[0])
-    rho = p[GAS_MASS] / (p[AREA] * (p[COLUMN] - y[0]))
-    u = _lookup(p[TABLE_START:], gas_table.INTERNAL_ENERGY, rho, y[5])
-    return p[GAS_MASS] * (u - p[INTERNAL_ENERGY0]) + y[6]
+        energy = _polytropic_energy(p[P0], p[AREA] * p[COLUMN], volume, p[POLY_N])
+    else:
+        u = _lookup(p[TABLE_START:], gas_table.INTERNAL_ENERGY, p[GAS_MASS] / volume, y[5])
+        energy = p[GAS_MASS] * (u - p[INTERNAL_ENERGY0]) + y[6]
+    if p[OIL] == 0.0:
+        return energy
+    o = int(p[OIL_OFFSET])
+    volumes = (p[LOWER_VOLUME0] - p[AREA] * y[0], p[INNER_VOLUME0] + p[SPOOL_AREA] * y[2],
+               p[UPPER_VOLUME0] - p[SPOOL_AREA] * y[2] - volume)
+    pressures = (y[o], y[o + 1], p_upper)
+    e0 = _compression_energy(p[OIL_P0], p[K_OIL], p[AIR_FRACTION], p[OIL_REFERENCE_PRESSURE],
+                             p[OIL_DENSITY])
+    for k in range(3):
+        e = _compression_energy(pressures[k], p[K_OIL], p[AIR_FRACTION],
+                                p[OIL_REFERENCE_PRESSURE], p[OIL_DENSITY])
+        energy += volumes[k] / _oil_volume(p, pressures[k]) * (e - e0)
+    return energy
 
 
 @_jit
@@ -497,7 +661,7 @@ def _sample(p, t, y, net, out):
     out[SPOOL_TRAVEL_MAX] = max(out[SPOOL_TRAVEL_MAX], y[2])
     out[SPOOL_SPEED_MAX] = max(out[SPOOL_SPEED_MAX], abs(y[3]))
     rho, mu = p[DENSITY], p[VISCOSITY]
-    q_flow_hole = net[Q_IN] - net[Q_DAMPING]
+    q_flow_hole = net[Q_FLOW]
     reynolds = (_hole_reynolds(net[Q_DAMPING], p[D_DAMPING], rho, mu, p[N_DAMPING]),
                 _hole_reynolds(q_flow_hole, p[D_FLOW], rho, mu, p[N_FLOW]),
                 _hole_reynolds(net[Q_SPOOL], p[D_SPOOL], rho, mu, p[N_SPOOL]),
@@ -506,7 +670,7 @@ def _sample(p, t, y, net, out):
     for k in range(5):
         out[REYNOLDS_OUT[k]] = max(out[REYNOLDS_OUT[k]], reynolds[k])
     balance = (out[ENERGY0] - mechanical_energy(p, y[0], y[1], y[2], y[3])
-               - stored_energy_state(p, y) - y[4])
+               - stored_energy_state(p, y, net[P_UPPER]) - y[4])
     out[ENERGY_RESIDUAL] = max(out[ENERGY_RESIDUAL], abs(balance))
     out[SAMPLES] += 1.0
 

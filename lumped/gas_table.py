@@ -4,7 +4,8 @@ patches whose node derivatives are CoolProp's own.
 
 CoolProp cannot be called from numba; the batched engine (:mod:`lumped.compiled`) reads the
 gas from this table instead. Tabulated (:data:`QUANTITIES`): the pressure p, its temperature
-slope (dp/dT)_rho, the isochoric heat capacity c_v and the internal energy u, each with its
+slope (dp/dT)_rho, the isochoric heat capacity c_v, the internal energy u and the isothermal
+slope (dp/drho)_T (for the isentropic stiffness of compressible oil's gas), each with its
 derivatives in ln rho and ln T at the nodes (CoolProp's analytic first derivatives; the cross
 derivative by a central difference of the analytic ln rho-derivative in T). The bicubic
 Hermite patch is exact for bicubics and its error falls as the fourth power of the spacing:
@@ -29,9 +30,11 @@ import numpy as np
 from lumped import real_gas
 from lumped.errors import ParameterError
 
-PRESSURE, PRESSURE_TEMPERATURE_SLOPE, HEAT_CAPACITY, INTERNAL_ENERGY = range(4)
+(PRESSURE, PRESSURE_TEMPERATURE_SLOPE, HEAT_CAPACITY, INTERNAL_ENERGY,
+ PRESSURE_DENSITY_SLOPE) = range(5)
 QUANTITIES = ("pressure_Pa", "pressure_temperature_slope_Pa_K",
-              "isochoric_heat_capacity_J_kg_K", "internal_energy_J_kg")
+              "isochoric_heat_capacity_J_kg_K", "internal_energy_J_kg",
+              "pressure_density_slope_Pa_m3_kg")
 """What the table holds, by index (:class:`lumped.real_gas.GasProperties`' names)."""
 LN_RHO_LO, LN_RHO_STEP, N_RHO, LN_T_LO, LN_T_STEP, N_T = range(6)
 HEADER_SIZE = 6
@@ -67,8 +70,12 @@ def _cell_values(state, constants, quantity: int) -> tuple[float, float, float]:
     if quantity == HEAT_CAPACITY:
         return (state.cvmass(), state.first_partial_deriv(c.iCvmass, c.iDmass, c.iT),
                 state.first_partial_deriv(c.iCvmass, c.iT, c.iDmass))
-    return (state.umass(), state.first_partial_deriv(c.iUmass, c.iDmass, c.iT),
-            state.first_partial_deriv(c.iUmass, c.iT, c.iDmass))
+    if quantity == INTERNAL_ENERGY:
+        return (state.umass(), state.first_partial_deriv(c.iUmass, c.iDmass, c.iT),
+                state.first_partial_deriv(c.iUmass, c.iT, c.iDmass))
+    return (state.first_partial_deriv(c.iP, c.iDmass, c.iT),
+            state.second_partial_deriv(c.iP, c.iDmass, c.iT, c.iDmass, c.iT),
+            state.second_partial_deriv(c.iP, c.iDmass, c.iT, c.iT, c.iDmass))
 
 
 def _node(state, constants, rho: float, temperature: float) -> np.ndarray:
