@@ -226,10 +226,8 @@ def parameter_vector(plant: Plant) -> np.ndarray:
 
 
 def supports(plant: Plant) -> str:
-    """'' when this engine integrates the plant, else why not (compressible oil, an oil
-    inertance, a spline taper)."""
-    if plant.oil_chambers is not None:
-        return "the physical model's compressible oil"
+    """'' when this engine integrates the plant, else why not (an oil inertance, a spline
+    taper)."""
     if plant.inertance_inner_kg_m4 != 0.0 or plant.annulus_inertance_factor != 0.0:
         return "an oil inertance"
     if plant.bore_profile is not None:
@@ -471,6 +469,9 @@ def _pressure_driven(p, p2, pn, p1, r_i, r_o, length, vh, q_couette, out):
     flow at its own drop, the mass flows P2 -> Pn and Pn -> P1 into ``out`` and (dissipation,
     wall force, Q3, Q21, Q1, Q4, Q22)."""
     dp_2n, dp_n1 = p2 - pn, pn - p1
+    if not (math.isfinite(dp_2n) and math.isfinite(dp_n1)):    # a wild stage: rejected
+        out[MASS_LOWER_INNER], out[MASS_INNER_UPPER] = np.nan, np.nan
+        return np.nan, np.nan, np.nan, np.nan, np.nan, np.nan, np.nan
     mu = p[VISCOSITY]
     g_ann = _annulus_conductance(r_i, r_o, length, mu)
     if p[ORIFICE] == 0.0:
@@ -930,6 +931,173 @@ def _next_mode(p, y, event, net):
     return FREE
 
 
+# RODAS (Hairer & Wanner, Solving Ordinary Differential Equations II, 2nd ed. 1996, sec. IV.7,
+# their code rodas.f, METH = 1): gamma, a_ij (stage arguments), c_ij (stage couplings, over h).
+RODAS_GAMMA = 0.25
+RODAS_A = ((1.544, 0.0, 0.0, 0.0),
+           (0.9466785280815826, 0.2557011698983284, 0.0, 0.0),
+           (3.314825187068521, 2.896124015972201, 0.9986419139977817, 0.0),
+           (1.221224509226641, 6.019134481288629, 12.53708332932087, -0.6878860361058950))
+RODAS_C = ((-5.6688, 0.0, 0.0, 0.0, 0.0),
+           (-2.430093356833875, -0.2063599157091915, 0.0, 0.0, 0.0),
+           (-0.1073529058151375, -9.594562251023355, -20.47028614809616, 0.0, 0.0),
+           (7.496443313967647, -10.24680431464352, -33.99990352819905, 11.70890893206160, 0.0),
+           (8.083246795921522, -7.981132988064893, -31.52159432874371, 16.31930543123136,
+            -6.058818238834054))
+RODAS_SAFETY, RODAS_GROWTH_MAX, RODAS_SHRINK_MAX = 0.9, 6.0, 5.0   # rodas.f's defaults
+JACOBIAN_STEP = math.sqrt(np.finfo(float).eps)
+TABLE_MISSES = 20
+"""Attempts of one RODAS step whose stages leave the gas's table, each 5x shorter, before the
+landing stops with LEAVES_TABLE (a stage of a long step may leave it where the solution does
+not)."""
+
+
+@_jit
+def _jacobian(p, y, f0, mode, atol, rtol, jac, y_shift, f_shift, net):
+    """df/dy at ``y`` (``f0`` = f(y)) by forward differences into ``jac`` (column j: state j
+    moved by sqrt(eps) of max(|y_j|, atol_j / rtol)); the quadratures (the dissipated energy,
+    the heat given to the wall), which no rate depends on, have zero columns."""
+    n = y.shape[0]
+    y_shift[:] = y
+    for j in range(n):
+        if j == 4 or (j == 6 and p[REAL_GAS] != 0.0):
+            jac[:, j] = 0.0
+            continue
+        delta = JACOBIAN_STEP * max(abs(y[j]), atol[j] / rtol)
+        y_shift[j] = y[j] + delta
+        delta = y_shift[j] - y[j]
+        _rate(p, y_shift, mode, net, f_shift)
+        for i in range(n):
+            jac[i, j] = (f_shift[i] - f0[i]) / delta
+        y_shift[j] = y[j]
+
+
+@_jit
+def _lu(a, pivots):
+    """LU factorisation of ``a`` in place with partial pivoting; False when singular."""
+    n = a.shape[0]
+    for c in range(n):
+        best = c
+        for r in range(c + 1, n):
+            if abs(a[r, c]) > abs(a[best, c]):
+                best = r
+        pivots[c] = best
+        if a[best, c] == 0.0 or not math.isfinite(a[best, c]):
+            return False
+        if best != c:
+            for j in range(n):
+                a[c, j], a[best, j] = a[best, j], a[c, j]
+        for r in range(c + 1, n):
+            a[r, c] /= a[c, c]
+            for j in range(c + 1, n):
+                a[r, j] -= a[r, c] * a[c, j]
+    return True
+
+
+@_jit
+def _lu_solve(a, pivots, b):
+    """Solve a x = b in place (``a``, ``pivots`` from :func:`_lu`)."""
+    n = a.shape[0]
+    for c in range(n):                  # the row swaps first (they moved whole rows)
+        b[c], b[pivots[c]] = b[pivots[c]], b[c]
+    for c in range(n):
+        for r in range(c + 1, n):
+            b[r] -= a[r, c] * b[c]
+    for r in range(n - 1, -1, -1):
+        acc = b[r]
+        for j in range(r + 1, n):
+            acc -= a[r, j] * b[j]
+        b[r] = acc / a[r, r]
+
+
+@_jit
+def _rosenbrock_step(p, y, f, mode, t, t_end, h_abs, min_step, rtol, atol, y_new, f_new, q,
+                     work, pivots, stages, net):
+    """One accepted step of RODAS (stiffly accurate, L-stable, order 4 with an embedded 3,
+    rodas.f's step control) from (t, y), f = f(y), the Jacobian by differences once a step:
+    (status, t_new, h, the next step's size); y_new, f_new = f(y_new) and the step's dense
+    output ``q`` (the cubic Hermite interpolant of y and f at its ends, in :func:`_dense`'s
+    form) filled."""
+    n = y.shape[0]
+    jac, lu, k = work[0], work[1], stages[:6]
+    y_stage, f_stage = stages[6], stages[7]
+    _jacobian(p, y, f, mode, atol, rtol, jac, y_stage, f_stage, net)
+    if p[TABLE_FAILED] != 0.0:
+        return LEAVES_TABLE, t, 0.0, h_abs
+    rejected = False
+    misses = 0
+    while True:
+        if h_abs < min_step:
+            return STEP_TOO_SMALL, t, 0.0, h_abs
+        t_new = min(t + h_abs, t_end)
+        h = t_new - t
+        for i in range(n):
+            for j in range(n):
+                lu[i, j] = -jac[i, j]
+            lu[i, i] += 1.0 / (h * RODAS_GAMMA)
+        solved = _lu(lu, pivots)
+        if solved:
+            k[0] = f
+            _lu_solve(lu, pivots, k[0])
+            for s in range(1, 6):
+                for i in range(n):
+                    acc = y[i]
+                    if s < 5:
+                        for j in range(s):
+                            acc += RODAS_A[s - 1][j] * k[j, i]
+                    else:
+                        acc = y_new[i] + k[4, i]      # the fifth stage's argument plus k5
+                    y_stage[i] = acc
+                if s == 4:
+                    y_new[:] = y_stage                 # kept for the sixth stage
+                _rate(p, y_stage, mode, net, f_stage)
+                if s == 5:
+                    y_new[:] = y_stage
+                for i in range(n):
+                    acc = 0.0
+                    for j in range(s):
+                        acc += RODAS_C[s - 1][j] * k[j, i]
+                    k[s, i] = f_stage[i] + acc / h
+                _lu_solve(lu, pivots, k[s])
+            norm = 0.0
+            for i in range(n):
+                y_new[i] += k[5, i]
+                scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
+                norm += (k[5, i] / scale) ** 2
+            norm = math.sqrt(norm / n)
+        else:
+            norm = np.inf
+        if norm <= 1.0:
+            _rate(p, y_new, mode, net, f_new)
+            if not math.isfinite(f_new.sum()):
+                norm = np.inf
+        if p[TABLE_FAILED] != 0.0:       # a stage left the gas's table: a smaller step
+            p[TABLE_FAILED] = 0.0
+            norm = np.inf
+            misses += 1
+            if misses > TABLE_MISSES:
+                return LEAVES_TABLE, t, 0.0, h_abs
+        if norm <= 1.0:
+            factor = max(1.0 / RODAS_GROWTH_MAX,
+                         min(RODAS_SHRINK_MAX, norm ** 0.25 / RODAS_SAFETY))
+            next_h = h / factor
+            if rejected:
+                next_h = min(next_h, h)
+            for i in range(n):
+                delta = (y_new[i] - y[i]) / h
+                q[i, 0] = f[i]
+                q[i, 1] = 3.0 * delta - 2.0 * f[i] - f_new[i]
+                q[i, 2] = f[i] + f_new[i] - 2.0 * delta
+                q[i, 3] = 0.0
+            return RUNNING, t_new, h, next_h
+        rejected = True
+        if math.isfinite(norm):
+            h_abs = h / max(1.0 / RODAS_GROWTH_MAX, min(RODAS_SHRINK_MAX,
+                                                        norm ** 0.25 / RODAS_SAFETY))
+        else:
+            h_abs = h / RODAS_SHRINK_MAX
+
+
 @_jit
 def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_tab, p_tab,
                       atol_scale, out):
@@ -948,6 +1116,9 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
     k = np.empty((7, n))
     y_new, y_event, f = np.empty(n), np.empty(n), np.empty(n)
     q = np.empty((n, 4))
+    stiff = p[OIL] != 0.0
+    work, pivots = np.empty((3, n, n)), np.empty(n, dtype=np.int64)
+    stages = np.empty((8, n))
     g_old, g_new, roots = np.empty(6), np.empty(6), np.empty(6)
     start, end = np.empty(PEAK_COUNT), np.empty(PEAK_COUNT)
     t = 0.0
@@ -964,46 +1135,51 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
             min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
             h_abs = min(h_abs, max_step)
             h_abs = max(h_abs, min_step)
-            rejected = False
-            while True:
-                if h_abs < min_step:
-                    status = STEP_TOO_SMALL
-                    break
-                t_new = min(t + h_abs, t_end)
-                h = t_new - t
-                k[0] = f
-                for s in range(1, 6):
+            if stiff:
+                status, t_new, h, h_abs = _rosenbrock_step(
+                    p, y, f, mode, t, t_end, h_abs, min_step, rtol, atol, y_new, k[6], q,
+                    work, pivots, stages, net)
+            else:
+                rejected = False
+                while True:
+                    if h_abs < min_step:
+                        status = STEP_TOO_SMALL
+                        break
+                    t_new = min(t + h_abs, t_end)
+                    h = t_new - t
+                    k[0] = f
+                    for s in range(1, 6):
+                        for i in range(n):
+                            acc = 0.0
+                            for j in range(s):
+                                acc += a_tab[s, j] * k[j, i]
+                            y_new[i] = y[i] + h * acc
+                        _rate(p, y_new, mode, net, k[s])
                     for i in range(n):
                         acc = 0.0
-                        for j in range(s):
-                            acc += a_tab[s, j] * k[j, i]
+                        for j in range(6):
+                            acc += b_tab[j] * k[j, i]
                         y_new[i] = y[i] + h * acc
-                    _rate(p, y_new, mode, net, k[s])
-                for i in range(n):
-                    acc = 0.0
-                    for j in range(6):
-                        acc += b_tab[j] * k[j, i]
-                    y_new[i] = y[i] + h * acc
-                _rate(p, y_new, mode, net, k[6])
-                norm = 0.0
-                for i in range(n):
-                    err = 0.0
-                    for j in range(7):
-                        err += e_tab[j] * k[j, i]
-                    scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
-                    norm += (h * err / scale) ** 2
-                norm = math.sqrt(norm / n)
-                if p[TABLE_FAILED] != 0.0:
-                    status = LEAVES_TABLE
-                    break
-                if norm < 1.0:
-                    factor = 10.0 if norm == 0.0 else min(10.0, 0.9 * norm ** -0.2)
-                    if rejected:
-                        factor = min(1.0, factor)
-                    h_abs *= factor
-                    break
-                h_abs *= max(0.2, 0.9 * norm ** -0.2)
-                rejected = True
+                    _rate(p, y_new, mode, net, k[6])
+                    norm = 0.0
+                    for i in range(n):
+                        err = 0.0
+                        for j in range(7):
+                            err += e_tab[j] * k[j, i]
+                        scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
+                        norm += (h * err / scale) ** 2
+                    norm = math.sqrt(norm / n)
+                    if p[TABLE_FAILED] != 0.0:
+                        status = LEAVES_TABLE
+                        break
+                    if norm < 1.0:
+                        factor = 10.0 if norm == 0.0 else min(10.0, 0.9 * norm ** -0.2)
+                        if rejected:
+                            factor = min(1.0, factor)
+                        h_abs *= factor
+                        break
+                    h_abs *= max(0.2, 0.9 * norm ** -0.2)
+                    rejected = True
             if status != RUNNING:
                 break
             out[STEPS] += 1.0
@@ -1014,8 +1190,8 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
                 status = SPLIT_FAILS
             if status != RUNNING:
                 break
-            # dense output of the step: Q = K^T P
-            for i in range(n):
+            # dense output of the step: Q = K^T P (the stiff step's is its own, filled)
+            for i in range(n if not stiff else 0):
                 for j in range(4):
                     acc = 0.0
                     for s in range(7):
