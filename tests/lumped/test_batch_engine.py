@@ -313,11 +313,9 @@ def test_bad_rows_get_the_reference_error(buffer):
 
 
 def test_rows_the_compiled_engine_does_not_take(buffer):
-    """The physical model's compressible oil, RK4, locate_peaks=False: 'auto' runs
+    """RK4, locate_peaks=False: 'auto' runs
     them by the reference path,
     'compiled' refuses them naming the row; an unknown engine is refused."""
-    physical = lumped.load_buffer(PHYSICAL_PATH)
-    assert "compressible oil" in prepare_compiled(physical, {"v0": 3.0})
     assert "RK4" in prepare_compiled(buffer, {"method": "RK4"})
     assert "locate_peaks" in prepare_compiled(buffer, {"locate_peaks": False})
     cases = pd.DataFrame({"v0": [3.0, 3.0], "method": ["LSODA", "RK4"]}, index=[10, 11])
@@ -397,3 +395,59 @@ def test_a_landing_that_leaves_the_gas_table_fails_clearly(real_gas_buffer, monk
     assert "left its table" in out[ERROR_COLUMN].iloc[0]
     with pytest.raises(lumped.IntegrationError, match="table"):
         simulate_many(real_gas_buffer, cases, engine="compiled", keep_errors=False)
+
+
+def test_compiled_compressible_oil_rates_match_the_scalar_rhs():
+    """Compressible oil (data/buffer_physical.toml with the polytrope, so that no table enters):
+    the eight rates (the bodies, the dissipation, the chambers' pressures and the gas
+    volume: lumped.states.extra_rates, every passage at its own drop) and the stored energy
+    (with the oil's, lumped.chambers.oil_energy_J) against the scalar code at random states in
+    every contact mode, to round-off and the gap law's root tolerance."""
+    physical = lumped.load_buffer(PHYSICAL_PATH).with_values({
+        ("gas", "model"): "polytropic", ("gas", "wall_temperature_K"): None,
+        ("gas", "thermal_time_constant_s"): math.inf})
+    plant = build_plant(physical)
+    p = compiled.parameter_vector(plant)
+    rng = np.random.default_rng(43)
+    net, rates = np.empty(compiled.NET_SIZE), np.empty(8)
+    for _ in range(150):
+        x = rng.uniform(0.0, 0.2)
+        volume = plant.area_m2 * (plant.column_m - x) * rng.uniform(1.0, 1.1)
+        p1 = plant.p0_Pa * (plant.gas_volume0_m3 / volume) ** plant.polytropic_index
+        y = np.array([x, rng.uniform(-3.0, 6.0), rng.uniform(0.0, plant.spool_travel_m),
+                      rng.uniform(-2.0, 2.0), rng.uniform(0.0, 1e5),
+                      p1 + rng.uniform(-1e6, 2e7), p1 + rng.uniform(-2e6, 2e6), volume])
+        for code, mode in MODES.items():
+            compiled._rate(p, y, code, net, rates)
+            expected = rhs(plant, mode)(0.0, y)
+            force = abs(net[compiled.P_LOWER]) * plant.area_m2
+            for index, value in enumerate(expected):
+                cancelling = force / plant.mass_spool_kg if index in (1, 3) else 0.0
+                assert rates[index] == pytest.approx(
+                    value, rel=1e-8, abs=ROUND_OFF * cancelling), index
+        assert compiled.stored_energy_state(p, y, net[compiled.P_UPPER]) == pytest.approx(
+            stored_energy_J(plant, y), rel=ROUND_OFF)
+    assert p[compiled.SPLIT_FAILED] == 0.0
+
+
+def test_compiled_physical_landings_agree_with_simulate():
+    """4 random landings of data/buffer_physical.toml itself (orifice law, real gas,
+    compressible oil; RODAS against simulate's LSODA at rtol 1e-7), the fast tier's share of
+    the slow test's 200."""
+    physical = lumped.load_buffer(PHYSICAL_PATH)
+    cases = random_cases(physical, 4, seed=21)
+    assert_agree(simulate_many(physical, cases, engine="compiled"),
+                 simulate_many(physical, cases, engine="reference"), cases)
+
+
+@pytest.mark.slow
+def test_200_random_physical_landings_agree_with_simulate():
+    """Issue 15, acceptance 1, for the physical model: 200 random landings of
+    data/buffer_physical.toml within 0.1 % of lumped.simulate (about 15 min: the reference
+    path takes about 3 s a landing)."""
+    physical = lumped.load_buffer(PHYSICAL_PATH)
+    cases = random_cases(physical, 200, seed=2018)
+    fast = simulate_many(physical, cases, engine="compiled")
+    ref = simulate_many(physical, cases, engine="reference")
+    assert fast["bottomed_out"].any() and not fast["bottomed_out"].all()
+    assert_agree(fast, ref, cases)
