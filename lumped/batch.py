@@ -4,11 +4,11 @@ The cases are a DataFrame whose columns carry :func:`lumped.integration.simulate
 names (``v0``, ``mass``, ``damper``, ``t_end``, ...); the result keeps their order. This module
 holds the reference path, one :func:`simulate` per row, and the batched engine, every
 supported row integrated by one compiled loop (:mod:`lumped.compiled`, imported only when it
-runs): the paper model, and the orifice law of the physical model with rigid oil and the
-polytrope; it gives the same table within the integrators' tolerance
-(tests/lumped/test_batch_engine.py). ``engine="auto"`` (the default) takes the compiled engine
-for the rows it supports and the reference path for the others (the real gas, compressible
-oil, a calibration, a spline taper, ``method`` other than the adaptive default,
+runs): the paper model and the physical model (orifice law, real gas from a table of
+nitrogen, compressible oil by a stiff integrator); it gives the same table within the
+integrators' tolerance (tests/lumped/test_batch_engine.py). ``engine="auto"`` (the default)
+takes the compiled engine for the rows it supports and the reference path for the others (a
+calibration, an oil inertance, a spline taper, ``method`` other than the adaptive default,
 ``locate_peaks=False``); per-landing ``overrides`` of the parameter file are applied first.
 """
 from __future__ import annotations
@@ -74,7 +74,8 @@ def landing_row(buffer: BufferParameters, keywords: dict, keep_errors: bool) -> 
 ENGINES = ("auto", "compiled", "reference")
 COMPILED_METHODS = ("LSODA", "RK45")
 """The methods a compiled row stands for: the adaptive default (the compiled engine integrates
-with its own Dormand-Prince 5(4), which is RK45's, to the row's rtol)."""
+with its own Dormand-Prince 5(4), which is RK45's, or with compressible oil RODAS, to the row's
+rtol)."""
 
 
 def simulate_many(buffer: BufferParameters, cases: pd.DataFrame,
@@ -249,8 +250,9 @@ def compiled_metrics(compiled, case: CompiledCase, r: np.ndarray) -> LandingMetr
     c = compiled
     status = int(r[c.STATUS])
     if status < 0:
-        raise IntegrationError(f"integration (compiled RK45) failed at t = {r[c.T_LAST]:.6g} s: "
-                               f"{STATUS_MESSAGES[status]}")
+        method = "RODAS" if case.plant.oil_chambers is not None else "RK45"
+        raise IntegrationError(f"integration (compiled {method}) failed at t = "
+                               f"{r[c.T_LAST]:.6g} s: {STATUS_MESSAGES[status]}")
     plant = case.plant
     bottomed = status == c.BOTTOMED_OUT
     extra = len(case.y0) - 5

@@ -9,6 +9,9 @@ with scipy's step control (the tableau and dense output of :class:`scipy.integra
 events located on its dense output, and the history's maxima kept as running maxima over the
 samples (every step's end, the events, both sides of every contact change) instead of a
 history table. The paper model is not stiff: RK45 and LSODA take about the same steps.
+The physical model's real gas comes from a table of nitrogen built once per batch
+(:mod:`lumped.gas_table`); its compressible oil is stiff and is integrated by RODAS
+(:func:`_rosenbrock_step`) instead, whose cubic Hermite dense output feeds the same events.
 
 One copy of each formula: the passages' kernels (:mod:`lumped.passages`) and the gas law
 (:mod:`lumped.gas`) are compiled from their own code (:func:`compiled`); the network, the
