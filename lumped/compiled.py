@@ -952,7 +952,7 @@ JACOBIAN_STEP = math.sqrt(np.finfo(float).eps)
 TABLE_MISSES = 20
 """Attempts of one RODAS step whose stages leave the gas's table, each 5x shorter, before the
 landing stops with LEAVES_TABLE (a stage of a long step may leave it where the solution does
-not)."""
+not); so does a step shortened below round-off after such an attempt."""
 
 
 @_jit
@@ -1030,8 +1030,8 @@ def _rosenbrock_step(p, y, f, mode, t, t_end, h_abs, min_step, rtol, atol, y_new
     rejected = False
     misses = 0
     while True:
-        if h_abs < min_step:
-            return STEP_TOO_SMALL, t, 0.0, h_abs
+        if h_abs < min_step:     # shortened to nothing: by the table's edge, or stuck
+            return (LEAVES_TABLE if misses > 0 else STEP_TOO_SMALL), t, 0.0, h_abs
         t_new = min(t + h_abs, t_end)
         h = t_new - t
         for i in range(n):

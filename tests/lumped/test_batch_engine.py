@@ -363,7 +363,9 @@ def test_compiled_real_gas_rates_match_the_scalar_rhs(real_gas_buffer):
                     value, rel=TABLE_ACCURACY, abs=TABLE_ACCURACY * scales[index]), index
         energy = stored_energy_J(plant, y)
         scale = plant.real_gas.mass_kg * 745.0 * y[5]       # m c_v T
-        assert abs(compiled.stored_energy_state(p, y) - energy) <= TABLE_ACCURACY * scale
+        compiled.evaluate_state(p, y, compiled.SEATED, net)
+        assert abs(compiled.stored_energy_state(p, y, net[compiled.P_UPPER]) - energy) \
+            <= TABLE_ACCURACY * scale
     assert p[compiled.TABLE_FAILED] == 0.0 and p[compiled.SPLIT_FAILED] == 0.0
 
 
@@ -451,3 +453,13 @@ def test_200_random_physical_landings_agree_with_simulate():
     ref = simulate_many(physical, cases, engine="reference")
     assert fast["bottomed_out"].any() and not fast["bottomed_out"].all()
     assert_agree(fast, ref, cases)
+
+
+def test_a_stiff_landing_that_leaves_the_gas_table_fails_clearly(monkeypatch):
+    """The same with compressible oil (RODAS): its stages may leave the table and are shortened,
+    but an accepted state outside it stops the landing with the table's error."""
+    monkeypatch.setattr(lumped.gas_table, "END_VOLUME_FACTOR", 5.0)
+    physical = lumped.load_buffer(PHYSICAL_PATH)
+    out = simulate_many(physical, pd.DataFrame({"v0": [4.0]}), engine="compiled")
+    assert "left its table" in out[ERROR_COLUMN].iloc[0]
+    assert "RODAS" in out[ERROR_COLUMN].iloc[0]
