@@ -443,10 +443,11 @@ def test_compiled_physical_landings_agree_with_simulate():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="open: t_force_max_s of some of these 200 landings lies "
-                   "0.58 % from simulate's (the first 60 agree within 6.5e-5; the columns after "
-                   "t_force_max_s were not reached), not yet explained: RODAS's cubic Hermite "
-                   "dense output, or a force maximum with two near-equal peaks")
+@pytest.mark.xfail(strict=True, reason="open: one of these 200 landings (row 150, v0 5.44 m/s, "
+                   "31.9 t, bottoming out) has t_force_max_s 0.58 % from simulate's (16.192 "
+                   "against 16.286 ms, its force maximum within 2.3e-5): not yet explained "
+                   "(RODAS's cubic Hermite dense output on a flat peak, or two near-equal "
+                   "peaks); every other metric of the 200 within 0.1 % (measured by rows)")
 def test_200_random_physical_landings_agree_with_simulate():
     """Issue 15, acceptance 1, for the physical model: 200 random landings of
     data/buffer_physical.toml within 0.1 % of lumped.simulate (about 15 min: the reference
