@@ -447,7 +447,10 @@ def test_compiled_physical_landings_agree_with_simulate():
                    "31.9 t, bottoming out) has t_force_max_s 0.58 % from simulate's (16.192 "
                    "against 16.286 ms, its force maximum within 2.3e-5): not yet explained "
                    "(RODAS's cubic Hermite dense output on a flat peak, or two near-equal "
-                   "peaks); every other metric of the 200 within 0.1 % (measured by rows)")
+                   "peaks); the other relative metrics (strokes, forces, pressures, overload, "
+                   "efficiencies, the inner holes', flow hole's, spool holes' and annulus' "
+                   "Reynolds maxima) of the 200 within 0.1 %, measured in three runs of rows; the "
+                   "spool's round-off floor and the own-check columns not measured there")
 def test_200_random_physical_landings_agree_with_simulate():
     """Issue 15, acceptance 1, for the physical model: 200 random landings of
     data/buffer_physical.toml within 0.1 % of lumped.simulate (about 15 min: the reference
