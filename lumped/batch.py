@@ -4,11 +4,11 @@ The cases are a DataFrame whose columns carry :func:`lumped.integration.simulate
 names (``v0``, ``mass``, ``damper``, ``t_end``, ...); the result keeps their order. This module
 holds the reference path, one :func:`simulate` per row, and the batched engine, every
 supported row integrated by one compiled loop (:mod:`lumped.compiled`, imported only when it
-runs): the paper model, and the orifice law of the physical model with rigid oil and the
-polytrope; it gives the same table within the integrators' tolerance
-(tests/lumped/test_batch_engine.py). ``engine="auto"`` (the default) takes the compiled engine
-for the rows it supports and the reference path for the others (the real gas, compressible
-oil, a calibration, a spline taper, ``method`` other than the adaptive default,
+runs): the paper model and the physical model (orifice law, real gas from a table of
+nitrogen, compressible oil by a stiff integrator); it gives the same table within the
+integrators' tolerance (tests/lumped/test_batch_engine.py). ``engine="auto"`` (the default)
+takes the compiled engine for the rows it supports and the reference path for the others (a
+calibration, an oil inertance, a spline taper, ``method`` other than the adaptive default,
 ``locate_peaks=False``); per-landing ``overrides`` of the parameter file are applied first.
 """
 from __future__ import annotations
@@ -24,7 +24,7 @@ from lumped.dynamics import SpoolMode, resistant_force_N, touchdown
 from lumped.energy import landing_energy_J
 from lumped.errors import IntegrationError, LumpedError, ParameterError
 from lumped.events import Event
-from lumped.integration import (ATOL_SCALE, DEFAULT_RTOL, PHYSICAL_RTOL, check_inputs,
+from lumped.integration import (DEFAULT_RTOL, PHYSICAL_RTOL, atol_scale, check_inputs,
                                 initial_mode, require_compression, simulate)
 from lumped.metrics import (LandingMetrics, ReynoldsMax, compression_work_J, efficiency_bound,
                             efficiency_of_work, is_settled)
@@ -74,7 +74,8 @@ def landing_row(buffer: BufferParameters, keywords: dict, keep_errors: bool) -> 
 ENGINES = ("auto", "compiled", "reference")
 COMPILED_METHODS = ("LSODA", "RK45")
 """The methods a compiled row stands for: the adaptive default (the compiled engine integrates
-with its own Dormand-Prince 5(4), which is RK45's, to the row's rtol)."""
+with its own Dormand-Prince 5(4), which is RK45's, or with compressible oil RODAS, to the row's
+rtol)."""
 
 
 def simulate_many(buffer: BufferParameters, cases: pd.DataFrame,
@@ -175,21 +176,43 @@ def prepare_compiled(buffer: BufferParameters, keywords: dict) -> CompiledCase |
     if isinstance(max_step, bool) or not isinstance(max_step, (int, float)) or not max_step > 0:
         raise ParameterError(f"max_step must be a positive number, got {max_step!r}")
     v, vh, loss = touchdown(plant, float(kw["v0"]))
-    y0 = np.array([0.0, v, 0.0, vh, loss])
+    y0 = np.array([0.0, v, 0.0, vh, loss, *plant.initial_extra()])
     return CompiledCase(plant, float(kw["v0"]), y0, initial_mode(plant, y0),
                         float(kw["t_end"]), float(rtol), float(max_step))
 
 
+def real_gas_table(plants: list[Plant]) -> np.ndarray:
+    """The nitrogen table (:mod:`lumped.gas_table`) that covers every real-gas plant's charge
+    from touchdown to past its end of stroke (rigid oil: the gas volume A_eff (l_a0 - x));
+    empty when no plant has the real gas."""
+    charged = [plant for plant in plants if plant.real_gas is not None]
+    if not charged:
+        return np.empty(0)
+    gas_table = importlib.import_module("lumped.gas_table")
+    bounds = gas_table.union_bounds(
+        gas_table.charge_bounds(plant.real_gas.mass_kg, plant.gas_volume0_m3,
+                                plant.area_m2 * (plant.column_m - plant.stroke_end_m),
+                                plant.real_gas.wall_temperature_K, plant.p0_Pa)
+        for plant in charged)
+    return gas_table.build_table(*bounds)
+
+
 def run_compiled(cases: list[CompiledCase], keep_errors: bool) -> list[dict]:
-    """The metrics rows of ``cases`` integrated by :func:`lumped.compiled.integrate_many`."""
+    """The metrics rows of ``cases`` integrated by :func:`lumped.compiled.integrate_many`
+    (one call per state size: the paper's five states, the real gas's seven)."""
     compiled = importlib.import_module("lumped.compiled")
     codes = {name: code for code, name in enumerate(compiled.MODE_NAMES)}
-    out = compiled.integrate_many(
-        np.array([compiled.parameter_vector(c.plant) for c in cases]),
-        np.array([c.y0 for c in cases]),
-        np.array([codes[SpoolMode(c.mode).value] for c in cases], dtype=np.int64),
-        np.array([c.t_end for c in cases]), np.array([c.rtol for c in cases]),
-        np.array([c.max_step for c in cases]), *compiled.tableau(), ATOL_SCALE)
+    out = np.empty((len(cases), compiled.OUT_SIZE))
+    for size in sorted({len(c.y0) for c in cases}):
+        rows = [i for i, c in enumerate(cases) if len(c.y0) == size]
+        group = [cases[i] for i in rows]
+        out[rows] = compiled.integrate_many(
+            np.array([compiled.parameter_vector(c.plant) for c in group]),
+            real_gas_table([c.plant for c in group]), np.array([c.y0 for c in group]),
+            np.array([codes[SpoolMode(c.mode).value] for c in group], dtype=np.int64),
+            np.array([c.t_end for c in group]), np.array([c.rtol for c in group]),
+            np.array([c.max_step for c in group]), *compiled.tableau(),
+            atol_scale(group[0].plant))
     rows = []
     for case, result in zip(cases, out):
         try:
@@ -208,7 +231,9 @@ STATUS_MESSAGES = {-1: "the step size fell below round-off",
                        "changes)",
                    -3: "the state is not finite",
                    -4: "more than lumped.compiled.MAX_STEPS steps",
-                   -5: "the split between parallel passages (lumped.split) failed"}
+                   -5: "the split between parallel passages (lumped.split) failed",
+                   -6: "the real gas's (density, temperature) left its table (lumped.gas_table:"
+                       " the margins of charge_bounds; the engine does not extrapolate)"}
 
 
 def compiled_metrics(compiled, case: CompiledCase, r: np.ndarray) -> LandingMetrics:
@@ -225,16 +250,19 @@ def compiled_metrics(compiled, case: CompiledCase, r: np.ndarray) -> LandingMetr
     c = compiled
     status = int(r[c.STATUS])
     if status < 0:
-        raise IntegrationError(f"integration (compiled RK45) failed at t = {r[c.T_LAST]:.6g} s: "
-                               f"{STATUS_MESSAGES[status]}")
+        method = "RODAS" if case.plant.oil_chambers is not None else "RK45"
+        raise IntegrationError(f"integration (compiled {method}) failed at t = "
+                               f"{r[c.T_LAST]:.6g} s: {STATUS_MESSAGES[status]}")
     plant = case.plant
     bottomed = status == c.BOTTOMED_OUT
-    last = r[c.X_LAST:c.X_LAST + 5]
+    extra = len(case.y0) - 5
+    last = np.concatenate([r[c.X_LAST:c.X_LAST + 5], r[c.X_EXTRA:c.X_EXTRA + extra]])
     found = r[c.MS_FOUND] == 1.0
     require_compression(plant, found, bottomed, last, float(r[c.T_LAST]), case.t_end)
     force_max = float(r[c.FORCE_MAX])
     if found:
-        event = Event.from_state(r[c.MS_T], r[c.MS_X:c.MS_X + 5])
+        event = Event.from_state(r[c.MS_T], np.concatenate([r[c.MS_X:c.MS_X + 5],
+                                                            r[c.MS_EXTRA:c.MS_EXTRA + extra]]))
         stroke_max, t_max = event.stroke_m, event.time_s
         work = compression_work_J(plant, event)
     else:
@@ -243,7 +271,8 @@ def compiled_metrics(compiled, case: CompiledCase, r: np.ndarray) -> LandingMetr
         work = float(r[c.WORK])
     settled = is_settled(plant, last, bottomed)
     nan = float("nan")
-    rest = network(plant, *(float(value) for value in last[:4])) if settled else None
+    rest = (network(plant, *(float(value) for value in last[:4]),
+                    tuple(float(value) for value in last[5:])) if settled else None)
     force_rest = float(resistant_force_N(plant, rest.p_lower_Pa)) if settled else nan
     landing = landing_energy_J(plant.mass_body_kg + plant.mass_spool_kg, case.v0, stroke_max,
                                plant.gravity_m_s2)

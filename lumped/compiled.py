@@ -9,6 +9,9 @@ with scipy's step control (the tableau and dense output of :class:`scipy.integra
 events located on its dense output, and the history's maxima kept as running maxima over the
 samples (every step's end, the events, both sides of every contact change) instead of a
 history table. The paper model is not stiff: RK45 and LSODA take about the same steps.
+The physical model's real gas comes from a table of nitrogen built once per batch
+(:mod:`lumped.gas_table`); its compressible oil is stiff and is integrated by RODAS
+(:func:`_rosenbrock_step`) instead, whose cubic Hermite dense output feeds the same events.
 
 One copy of each formula: the passages' kernels (:mod:`lumped.passages`) and the gas law
 (:mod:`lumped.gas`) are compiled from their own code (:func:`compiled`); the network, the
@@ -31,13 +34,14 @@ import hashlib
 import math
 import os
 import types
+from collections import namedtuple
 from pathlib import Path
 
 import numba
 import numpy as np
 from scipy.integrate import RK45
 
-from lumped import gas, passages
+from lumped import gas, gas_table, oil, passages, real_gas
 from lumped.integration import CONTACT_MARGIN_M
 from lumped.plant import Plant
 
@@ -56,9 +60,17 @@ slots of the splits' warm start (lumped.split.SplitMemory) and of a failed split
  G_SPOOL, G_VALVE, ANNULUS_FACTOR, SPOOL_AREA, GUIDE_RADIUS, BORE_LARGE, BORE_SMALL, TAPER,
  ANNULUS_L0, SPRING, PRELOAD, TRAVEL, VISCOSITY, DENSITY, STROKE_END, D_DAMPING, N_DAMPING,
  D_FLOW, N_FLOW, D_SPOOL, N_SPOOL, D_VALVE, N_VALVE, ORIFICE, L_DAMPING, L_FLOW, L_SPOOL,
- L_VALVE, MEMORY_FLOW, MEMORY_DROP, MEMORY_EXPONENT, MEMORY_SHARE, SPLIT_FAILED
- ) = range(len(PARAMETER_FIELDS) + 10)
-PARAMETER_SIZE = SPLIT_FAILED + 1
+ L_VALVE, MEMORY_FLOW, MEMORY_DROP, MEMORY_EXPONENT, MEMORY_SHARE, SPLIT_FAILED,
+ REAL_GAS, GAS_MASS, WALL_TEMPERATURE, TIME_CONSTANT, INTERNAL_ENERGY0, TABLE_FAILED,
+ OIL, OIL_OFFSET, K_OIL, AIR_FRACTION, OIL_REFERENCE_PRESSURE, OIL_DENSITY, LOWER_VOLUME0,
+ INNER_VOLUME0, UPPER_VOLUME0, OIL_P0) = range(len(PARAMETER_FIELDS) + 26)
+PARAMETER_SIZE = OIL_P0 + 1
+"""After SPLIT_FAILED: the real gas (REAL_GAS a flag, the charge's mass, the wall's
+temperature, tau, u at touchdown; lumped.gas_spring.RealGasCharge), the slot of a state
+outside the gas's table, and compressible oil (OIL a flag, the index of its first state P2,
+lumped.chambers.OilChambers' fields). The integrator's vector is the landing's parameter vector followed
+by the batch's table of nitrogen (:mod:`lumped.gas_table`; empty without the real gas)."""
+TABLE_START = PARAMETER_SIZE
 
 # Spool contact modes (lumped.dynamics.SpoolMode) as codes.
 SEATED, FREE, AT_TOP = 0, 1, 2
@@ -66,22 +78,28 @@ MODE_NAMES = ("seated", "free", "at_top")
 
 # What one evaluation gives (:func:`evaluate`), by index.
 (ACC, SPOOL_ACC, DISSIPATION, P_LOWER, P_INNER, P_UPPER, Q_IN, Q_SPOOL, Q_ANNULUS, Q_VALVE,
- Q_DAMPING, BORE, DRIVING, REACTION, WALL) = range(15)
-NET_SIZE = 15
+ Q_DAMPING, BORE, DRIVING, REACTION, WALL, GAS_DENSITY, GAS_PRESSURE_SLOPE,
+ GAS_HEAT_CAPACITY, Q_FLOW, GAS_STIFFNESS, GAS_HEATING, MASS_LOWER_INNER, MASS_INNER_UPPER
+ ) = range(23)
+NET_SIZE = 23
 
 # What a landing's run gives (:func:`integrate_many`), by index: status, the last instant and
 # state, the first maximum stroke, the running maxima and quadratures of the samples.
 (STATUS, T_LAST, X_LAST, V_LAST, XH_LAST, VH_LAST, E_LAST, MODE_LAST, MS_FOUND, MS_T, MS_X,
  MS_V, MS_XH, MS_VH, MS_E, FORCE_MAX, T_FORCE_MAX, P_GAS_MAX, P_LOWER_MAX, OVERLOAD_MAX,
  SPOOL_TRAVEL_MAX, SPOOL_SPEED_MAX, RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE,
- ENERGY_RESIDUAL, WORK, ENERGY0, STEPS, SAMPLES, VALVE_FOUND, VALVE_T) = range(34)
-OUT_SIZE = 34
+ ENERGY_RESIDUAL, WORK, ENERGY0, STEPS, SAMPLES, VALVE_FOUND, VALVE_T, X_EXTRA, MS_EXTRA
+ ) = (*range(34), 34, 34 + 5)
+MAX_EXTRA = 5
+"""Room for the physical model's states after the five (lumped.plant.Plant.extra_state_names):
+the last state's at X_EXTRA, the maximum stroke's at MS_EXTRA."""
+OUT_SIZE = MS_EXTRA + MAX_EXTRA
 REYNOLDS_OUT = (RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE)
 """The Reynolds maxima in lumped.passages.PASSAGES' order."""
 
 # Status codes of a landing's run.
 (RUNNING, REACHED_END, BOTTOMED_OUT, STEP_TOO_SMALL, CHATTERS, NOT_FINITE,
- TOO_MANY_STEPS, SPLIT_FAILS) = 0, 1, 2, -1, -2, -3, -4, -5
+ TOO_MANY_STEPS, SPLIT_FAILS, LEAVES_TABLE) = 0, 1, 2, -1, -2, -3, -4, -5, -6
 MAX_SEGMENTS = 5000
 MAX_STEPS = 10_000_000
 EVENT_TOLERANCE = 4.0 * np.finfo(float).eps     # brentq's xtol and rtol in solve_ivp's events
@@ -108,6 +126,25 @@ _annulus_reynolds = compiled(passages.annulus_reynolds,
 _polytropic_pressure = compiled(gas.polytropic_pressure)
 _column_pressure = compiled(gas.column_pressure, polytropic_pressure=_polytropic_pressure)
 _polytropic_energy = compiled(gas.polytropic_energy)
+# The real gas from its table (lumped.gas_table) and lumped.real_gas's energy equation.
+_lookup = compiled(gas_table.lookup_kernel, _hermite=compiled(gas_table._hermite))
+_wall_cooling = compiled(real_gas.wall_cooling_rate_K_s)
+_compression_heating = compiled(real_gas.compression_heating_rate_K_s)
+_heat_flow = compiled(real_gas.heat_flow_kernel, wall_cooling_rate_K_s=_wall_cooling)
+GasProperties = namedtuple("GasProperties", ("pressure_temperature_slope_Pa_K",
+                                             "isochoric_heat_capacity_J_kg_K",
+                                             "pressure_density_slope_Pa_m3_kg"))
+_isentropic_slope = compiled(real_gas.isentropic_pressure_density_slope_Pa_m3_kg)
+# Compressible oil's equation of state (lumped.oil's kernels).
+_air_fraction = compiled(oil.air_volume_fraction_kernel)
+_bulk_modulus = compiled(oil.effective_bulk_modulus_kernel,
+                         air_volume_fraction_kernel=_air_fraction)
+_specific_volume = compiled(oil.specific_volume_kernel)
+_specific_enthalpy = compiled(oil.specific_enthalpy_kernel)
+_compression_energy = compiled(oil.compression_energy_kernel,
+                               specific_enthalpy_kernel=_specific_enthalpy,
+                               specific_volume_kernel=_specific_volume)
+"""What lumped.real_gas's kernels read of lumped.real_gas.GasProperties."""
 # The orifice law and the gap law of the physical model, from their own code.
 _ldm_constants = compiled(passages._ldm_constants)
 _ldm_dip = compiled(passages._ldm_dip)
@@ -141,10 +178,12 @@ _gap_drop = compiled(passages.annulus_pressure_drop_parts_kernel,
 
 def cache_folder() -> Path:
     """Where numba caches this module's compiled code: a folder named by the digest of the
-    sources compiled into it (this module, lumped.passages, lumped.gas), in lumped's
+    sources compiled into it (this module, lumped.passages, lumped.gas, lumped.gas_table,
+    lumped.real_gas, lumped.oil), in lumped's
     __pycache__ or, where that is not writable, in ~/.cache/hpbuffer."""
     digest = hashlib.sha256()
-    for source in (__file__, passages.__file__, gas.__file__):
+    for source in (__file__, passages.__file__, gas.__file__, gas_table.__file__,
+                   real_gas.__file__, oil.__file__):
         digest.update(Path(source).read_bytes())
     name = f"numba-{digest.hexdigest()[:16]}"
     here = Path(__file__).resolve().parent / "__pycache__"
@@ -172,14 +211,26 @@ def parameter_vector(plant: Plant) -> np.ndarray:
                 (holes.inner_holes, holes.flow_hole, holes.spool_holes, holes.one_way_valve)):
             out[d], out[n], out[length] = hole_set.diameter_m, hole_set.count, hole_set.length_m
     out[MEMORY_EXPONENT], out[MEMORY_SHARE] = 2.0, 0.5     # lumped.split.SplitMemory()
+    charge = plant.real_gas
+    if charge is not None:
+        out[REAL_GAS], out[GAS_MASS] = 1.0, charge.mass_kg
+        out[WALL_TEMPERATURE], out[TIME_CONSTANT] = (charge.wall_temperature_K,
+                                                     charge.time_constant_s)
+        out[INTERNAL_ENERGY0] = charge.initial_internal_energy_J_kg
+    chambers = plant.oil_chambers
+    if chambers is not None:
+        out[OIL], out[OIL_OFFSET] = 1.0, 5 + (2 if charge is not None else 0)
+        (out[K_OIL], out[AIR_FRACTION], out[OIL_REFERENCE_PRESSURE], out[OIL_DENSITY],
+         out[LOWER_VOLUME0], out[INNER_VOLUME0], out[UPPER_VOLUME0], out[OIL_P0]) = (
+            chambers.bulk_modulus_Pa, chambers.air_fraction, chambers.reference_pressure_Pa,
+            chambers.density_kg_m3, chambers.lower_volume0_m3, chambers.inner_volume0_m3,
+            chambers.upper_volume0_m3, chambers.initial_pressure_Pa)
     return out
 
 
 def supports(plant: Plant) -> str:
-    """'' when this engine integrates the plant, else why not (the real gas, compressible oil,
-    an oil inertance, a spline taper)."""
-    if plant.real_gas is not None or plant.oil_chambers is not None:
-        return "the physical model's real gas or compressible oil"
+    """'' when this engine integrates the plant, else why not (an oil inertance, a spline
+    taper)."""
     if plant.inertance_inner_kg_m4 != 0.0 or plant.annulus_inertance_factor != 0.0:
         return "an oil inertance"
     if plant.bore_profile is not None:
@@ -190,7 +241,7 @@ def supports(plant: Plant) -> str:
 SPLIT_TOLERANCE = 1e-13          # lumped.split.SPLIT_TOLERANCE
 SPLIT_MAX_ITERATIONS = 200       # lumped.split.SPLIT_MAX_ITERATIONS
 SHARP_EDGE_DISCHARGE_COEFFICIENT = 0.6   # lumped.split: a first guess of the drop only
-INNER, GROUP = 0, 1              # the two splits' residuals (:func:`_split_residual`)
+INNER, GROUP, GAP = 0, 1, 2      # the splits' residuals (:func:`_split_residual`)
 
 
 @_jit
@@ -216,6 +267,9 @@ def _split_residual(p, kind, x, geometry, target, byproducts):
         return math.log(total) - target, drop * slope / total
     drop, drop_slope, friction = _gap_drop(x, geometry[0], geometry[1], geometry[2],
                                            p[DENSITY], p[VISCOSITY], geometry[3])
+    if kind == GAP:
+        byproducts[0], byproducts[1], byproducts[2] = drop, 0.0, friction
+        return drop - target, drop_slope
     q_spool, spool_slope = _hole_flow(p, D_SPOOL, L_SPOOL, N_SPOOL, drop)
     q_valve, valve_slope = 0.0, 0.0
     if drop < 0.0:                                    # lumped.split.valve_flow
@@ -311,10 +365,15 @@ def _group_split(p, geometry, q_total, couette, byproducts):
 
 
 @_jit
-def evaluate(p, x, v, xh, vh, mode, out):
+def evaluate(p, x, v, xh, vh, mode, out, temperature=0.0, p_lower_state=0.0,
+             p_inner_state=0.0, gas_volume=0.0):
     """The network and the bodies' accelerations at one state in one contact mode into ``out``
     (the indices ACC ...): lumped.network.laminar_network below the polytrope of
-    lumped.network.network, and lumped.dynamics.accelerations without an inertance."""
+    lumped.network.network, and lumped.dynamics.accelerations without an inertance; with the
+    real gas (p[REAL_GAS]) the gas at ``temperature`` (K) from the table (:func:`_real_gas`);
+    with compressible oil (p[OIL]) the chambers' pressures and the gas volume are the states
+    ``p_lower_state``, ``p_inner_state`` (Pa), ``gas_volume`` (m^3) and every passage carries
+    the flow of its own drop (:func:`_pressure_driven`)."""
     r_i = p[GUIDE_RADIUS]
     s = min(max(x / p[TAPER], 0.0), 1.0)
     r_o = p[BORE_LARGE] + (p[BORE_SMALL] - p[BORE_LARGE]) * s
@@ -323,8 +382,22 @@ def evaluate(p, x, v, xh, vh, mode, out):
     mu = p[VISCOSITY]
     q_couette = _couette(r_i, r_o, vh)
     driving = q_in - p[SPOOL_AREA] * vh - q_couette
-    if p[ORIFICE] == 0.0:
+    volume = p[AREA] * (p[COLUMN] - x) if p[OIL] == 0.0 else gas_volume
+    if p[REAL_GAS] != 0.0:
+        p1 = _real_gas(p, volume, temperature, out)
+    elif p[OIL] != 0.0:
+        p1 = _polytropic_pressure(p[P0], p[AREA] * p[COLUMN], volume, p[POLY_N])
+        out[GAS_STIFFNESS], out[GAS_HEATING] = p[POLY_N] * p1 / volume, 0.0
+    elif p[ORIFICE] == 0.0:
         p1 = _column_pressure(p[P0], p[COLUMN], x, p[POLY_N])
+    else:
+        p1 = _polytropic_pressure(p[P0], p[AREA] * p[COLUMN], p[AREA] * (p[COLUMN] - x),
+                                  p[POLY_N])
+    if p[OIL] != 0.0:
+        p_lower, p_inner = p_lower_state, p_inner_state
+        dissipation, wall, q_damping, q_flow, q1, q4, q_valve = _pressure_driven(
+            p, p_lower, p_inner, p1, r_i, r_o, length, vh, q_couette, out)
+    elif p[ORIFICE] == 0.0:
         dp_2n = q_in / p[G_INNER] + p[R2_INNER] * q_in * abs(q_in)
         g_ann = _annulus_conductance(r_i, r_o, length, mu) / p[ANNULUS_FACTOR]
         g_valve = p[G_VALVE] if driving < 0.0 else 0.0
@@ -334,10 +407,9 @@ def evaluate(p, x, v, xh, vh, mode, out):
         q_valve = g_valve * dp_n1
         wall = _wall_force(r_i, r_o, length, mu, dp_n1, vh)
         q_damping = q_in * p[G_DAMPING] / p[G_INNER]
+        q_flow = q_in - q_damping
         dissipation = dp_2n * q_in + dp_n1 * (q1 + q4 + q_valve) - wall * vh
-    else:       # lumped.network.physical_network of rigid oil and the polytrope
-        p1 = _polytropic_pressure(p[P0], p[AREA] * p[COLUMN], p[AREA] * (p[COLUMN] - x),
-                                  p[POLY_N])
+    else:       # lumped.network.physical_network of rigid oil
         byproducts = np.empty(3)
         dp_2n, q_damping, q_flow = _inner_split(p, q_in, byproducts)
         geometry = np.array([r_i, r_o, length, vh])
@@ -345,8 +417,9 @@ def evaluate(p, x, v, xh, vh, mode, out):
                                                         q_couette, byproducts)
         wall = _wall_force(r_i, r_o, length, mu, friction, vh)
         dissipation = dp_2n * (q_damping + q_flow) + dp_n1 * (q1 + q4 + q_valve) - wall * vh
-    p_inner = p1 + dp_n1
-    p_lower = p_inner + dp_2n
+    if p[OIL] == 0.0:
+        p_inner = p1 + dp_n1
+        p_lower = p_inner + dp_2n
     m, m_h, g = p[MASS_BODY], p[MASS_SPOOL], p[GRAVITY]
     f_body = (m + m_h) * g - p_lower * p[AREA]
     f_spool = ((p_inner - p1) * p[SPOOL_AREA] - m_h * g - p[SPRING] * (p[PRELOAD] + xh) + wall)
@@ -363,19 +436,165 @@ def evaluate(p, x, v, xh, vh, mode, out):
     out[DISSIPATION] = dissipation
     out[P_LOWER], out[P_INNER], out[P_UPPER] = p_lower, p_inner, p1
     out[Q_IN], out[Q_SPOOL], out[Q_ANNULUS], out[Q_VALVE] = q_in, q1, q4, q_valve
-    out[Q_DAMPING] = q_damping
+    out[Q_DAMPING], out[Q_FLOW] = q_damping, q_flow
     out[BORE], out[DRIVING], out[REACTION], out[WALL] = r_o, driving, reaction, wall
 
 
 @_jit
-def _rate(p, y, mode, net, dydt):
-    """dy/dt into ``dydt`` (lumped.dynamics.rhs), the evaluation into ``net``."""
-    if not y[0] < p[COLUMN]:     # keeps the power real; the end-of-stroke event stops it
-        dydt[0], dydt[1], dydt[2], dydt[3], dydt[4] = y[1], 0.0, y[3], 0.0, 0.0
+def _oil_volume(p, pressure):
+    """v(p) of the oil with its air, m^3/kg (lumped.chambers.specific_volume)."""
+    return _specific_volume(pressure, p[K_OIL], p[AIR_FRACTION], p[OIL_REFERENCE_PRESSURE],
+                            p[OIL_DENSITY])
+
+
+@_jit
+def _oil_modulus(p, pressure):
+    """K_eff(p) of the oil with its air, Pa (lumped.chambers.bulk_modulus)."""
+    return _bulk_modulus(pressure, p[K_OIL], p[AIR_FRACTION], p[OIL_REFERENCE_PRESSURE])
+
+
+@_jit
+def _oil_enthalpy(p, pressure):
+    """h(p) - h(p_ref), J/kg (lumped.chambers.specific_enthalpy)."""
+    return _specific_enthalpy(pressure, p[K_OIL], p[AIR_FRACTION], p[OIL_REFERENCE_PRESSURE],
+                              p[OIL_DENSITY])
+
+
+@_jit
+def _mass_flow(p, q, p_from, p_to):
+    """lumped.chambers.passage_mass_flow: rho(p_upstream) Q, kg/s."""
+    return q / _oil_volume(p, p_from if q >= 0.0 else p_to)
+
+
+@_jit
+def _pressure_driven(p, p2, pn, p1, r_i, r_o, length, vh, q_couette, out):
+    """lumped.network._pressure_driven_flows and _compressible_dissipation: each passage's
+    flow at its own drop, the mass flows P2 -> Pn and Pn -> P1 into ``out`` and (dissipation,
+    wall force, Q3, Q21, Q1, Q4, Q22)."""
+    dp_2n, dp_n1 = p2 - pn, pn - p1
+    if not (math.isfinite(dp_2n) and math.isfinite(dp_n1)):    # a wild stage: rejected
+        out[MASS_LOWER_INNER], out[MASS_INNER_UPPER] = np.nan, np.nan
+        return np.nan, np.nan, np.nan, np.nan, np.nan, np.nan, np.nan
+    mu = p[VISCOSITY]
+    g_ann = _annulus_conductance(r_i, r_o, length, mu)
+    if p[ORIFICE] == 0.0:
+        g_valve = p[G_VALVE] if dp_n1 < 0.0 else 0.0
+        q_damping = p[G_DAMPING] * dp_2n
+        q_flow = p[G_INNER] * dp_2n - q_damping
+        q1, q4, q_valve = p[G_SPOOL] * dp_n1, g_ann * dp_n1 + q_couette, g_valve * dp_n1
+        friction = dp_n1
+    else:
+        q_damping = _hole_flow(p, D_DAMPING, L_DAMPING, N_DAMPING, dp_2n)[0]
+        q_flow = _hole_flow(p, D_FLOW, L_FLOW, N_FLOW, dp_2n)[0]
+        q1 = _hole_flow(p, D_SPOOL, L_SPOOL, N_SPOOL, dp_n1)[0]
+        q_valve = _hole_flow(p, D_VALVE, L_VALVE, N_VALVE, dp_n1)[0] if dp_n1 < 0.0 else 0.0
+        q4 = _gap_flow(p, r_i, r_o, length, vh, dp_n1, q_couette, g_ann)
+        friction = _friction_drop(q4, r_i, r_o, length, p[DENSITY], mu, vh)[0]
+    wall = _wall_force(r_i, r_o, length, mu, friction, vh)
+    m_2n = _mass_flow(p, q_damping + q_flow, p2, pn)
+    m_n1 = _mass_flow(p, q1 + q_valve, pn, p1) + _mass_flow(p, q4, pn, p1)
+    out[MASS_LOWER_INNER], out[MASS_INNER_UPPER] = m_2n, m_n1
+    dissipation = (m_2n * (_oil_enthalpy(p, p2) - _oil_enthalpy(p, pn))
+                   + m_n1 * (_oil_enthalpy(p, pn) - _oil_enthalpy(p, p1)) - wall * vh)
+    return dissipation, wall, q_damping, q_flow, q1, q4, q_valve
+
+
+@_jit
+def _gap_flow(p, r_i, r_o, length, vh, dp, couette, conductance):
+    """lumped.split.gap_flow: the annulus' flow (m^3/s) at the drop ``dp`` (Pa), the root of
+    its drop law in the same bracket from the laminar annulus' guess."""
+    geometry = np.array([r_i, r_o, length, vh])
+    byproducts = np.empty(3)
+    lo = min(0.0, couette) + conductance * min(dp, 0.0)
+    hi = max(0.0, couette) + conductance * max(dp, 0.0)
+    return _monotone_root(p, GAP, geometry, dp, lo, hi, conductance * dp + couette, hi - lo,
+                          byproducts)
+
+
+@_jit
+def _real_gas(p, volume, temperature, out):
+    """The real gas's pressure (Pa) at ``volume`` (m^3) and ``temperature`` (K) from the table;
+    its density, (dp/dT)_rho, c_v and, with compressible oil, its stiffness and heating (a, b
+    of lumped.gas_spring) into ``out`` (lumped.gas_spring.real_state); outside the table NaN,
+    flagged in p[TABLE_FAILED]."""
+    table = p[TABLE_START:]
+    rho = p[GAS_MASS] / volume
+    pressure = _lookup(table, gas_table.PRESSURE, rho, temperature)
+    out[GAS_DENSITY] = rho
+    out[GAS_PRESSURE_SLOPE] = _lookup(table, gas_table.PRESSURE_TEMPERATURE_SLOPE, rho,
+                                      temperature)
+    out[GAS_HEAT_CAPACITY] = _lookup(table, gas_table.HEAT_CAPACITY, rho, temperature)
+    if p[OIL] != 0.0:
+        properties = GasProperties(out[GAS_PRESSURE_SLOPE], out[GAS_HEAT_CAPACITY],
+                                   _lookup(table, gas_table.PRESSURE_DENSITY_SLOPE, rho,
+                                           temperature))
+        out[GAS_STIFFNESS] = rho * _isentropic_slope(properties, rho, temperature) / volume
+        out[GAS_HEATING] = out[GAS_PRESSURE_SLOPE] * _wall_cooling(
+            temperature, p[WALL_TEMPERATURE], p[TIME_CONSTANT])
+    if math.isnan(pressure):
+        p[TABLE_FAILED] = 1.0
+    return pressure
+
+
+@_jit
+def _gas_temperature(y):
+    """The real gas's temperature state (K), 0 for the five states of the polytrope."""
+    return y[5] if y.shape[0] > 5 else 0.0
+
+
+@_jit
+def evaluate_state(p, y, mode, out):
+    """:func:`evaluate` at the integrator's state ``y``."""
+    if p[OIL] == 0.0:
+        evaluate(p, y[0], y[1], y[2], y[3], mode, out, _gas_temperature(y))
         return
-    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    o = int(p[OIL_OFFSET])
+    evaluate(p, y[0], y[1], y[2], y[3], mode, out, _gas_temperature(y), y[o], y[o + 1],
+             y[o + 2])
+
+
+@_jit
+def _rate(p, y, mode, net, dydt):
+    """dy/dt into ``dydt`` (lumped.dynamics.rhs; with the real gas its temperature and heat to
+    the wall, lumped.states.extra_rates of rigid oil), the evaluation into ``net``."""
+    if not y[0] < p[COLUMN]:     # keeps the power real; the end-of-stroke event stops it
+        dydt[:] = 0.0
+        dydt[0], dydt[2] = y[1], y[3]
+        return
+    evaluate_state(p, y, mode, net)
     dydt[0], dydt[1], dydt[2] = y[1], net[ACC], y[3]
     dydt[3], dydt[4] = net[SPOOL_ACC], net[DISSIPATION]
+    if p[OIL] != 0.0:
+        volume_rate = _oil_rates(p, y, net, dydt) / y[int(p[OIL_OFFSET]) + 2]
+    else:
+        volume_rate = -y[1] / (p[COLUMN] - y[0])     # (dV/dt) / V of A_eff (l_a0 - x)
+    if p[REAL_GAS] != 0.0:
+        properties = GasProperties(net[GAS_PRESSURE_SLOPE], net[GAS_HEAT_CAPACITY], 0.0)
+        temperature = y[5]
+        dydt[5] = (_compression_heating(properties, net[GAS_DENSITY], temperature, volume_rate)
+                   + _wall_cooling(temperature, p[WALL_TEMPERATURE], p[TIME_CONSTANT]))
+        dydt[6] = _heat_flow(p[GAS_MASS], properties, temperature, p[WALL_TEMPERATURE],
+                             p[TIME_CONSTANT])
+
+
+@_jit
+def _oil_rates(p, y, net, dydt):
+    """lumped.states.extra_rates of compressible oil: dP2/dt, dPn/dt, dV_g/dt into ``dydt``
+    (lumped.chambers.pressure_rate, gas_volume_rate); returns dV_g/dt (m^3/s)."""
+    o = int(p[OIL_OFFSET])
+    x, v, xh, vh = y[0], y[1], y[2], y[3]
+    p2, pn, p1 = y[o], y[o + 1], net[P_UPPER]
+    lower = p[LOWER_VOLUME0] - p[AREA] * x
+    inner = p[INNER_VOLUME0] + p[SPOOL_AREA] * xh
+    upper_oil = p[UPPER_VOLUME0] - p[SPOOL_AREA] * xh - y[o + 2]
+    m_2n, m_n1 = net[MASS_LOWER_INNER], net[MASS_INNER_UPPER]
+    dydt[o] = _oil_modulus(p, p2) / lower * (-m_2n * _oil_volume(p, p2) + p[AREA] * v)
+    dydt[o + 1] = _oil_modulus(p, pn) / inner * ((m_2n - m_n1) * _oil_volume(p, pn)
+                                                  - p[SPOOL_AREA] * vh)
+    compliance = upper_oil / _oil_modulus(p, p1)
+    dydt[o + 2] = ((-p[SPOOL_AREA] * vh - m_n1 * _oil_volume(p, p1)
+                    + compliance * net[GAS_HEATING]) / (1.0 + net[GAS_STIFFNESS] * compliance))
+    return dydt[o + 2]
 
 
 @_jit
@@ -392,6 +611,39 @@ def stored_energy(p, x):
     """lumped.energy.gas_energy, J."""
     volume0 = p[AREA] * p[COLUMN]
     return _polytropic_energy(p[P0], volume0, p[AREA] * (p[COLUMN] - x), p[POLY_N])
+
+
+@_jit
+def stored_energy_state(p, y, p_upper):
+    """lumped.energy.stored_energy_J at the integrator's state ``y`` (``p_upper``: the gas's
+    pressure there, Pa), J: the polytrope's :func:`stored_energy`, or the real gas's
+    m (u - u_0) plus the heat it gave the wall (lumped.gas_spring.real_gas_energy_J, u from
+    the table); with compressible oil the gas at its volume state and the oil's compression
+    energy (lumped.chambers.oil_energy_J)."""
+    if p[OIL] == 0.0:
+        if p[REAL_GAS] == 0.0:
+            return stored_energy(p, y[0])
+        volume = p[AREA] * (p[COLUMN] - y[0])
+    else:
+        volume = y[int(p[OIL_OFFSET]) + 2]
+    if p[REAL_GAS] == 0.0:
+        energy = _polytropic_energy(p[P0], p[AREA] * p[COLUMN], volume, p[POLY_N])
+    else:
+        u = _lookup(p[TABLE_START:], gas_table.INTERNAL_ENERGY, p[GAS_MASS] / volume, y[5])
+        energy = p[GAS_MASS] * (u - p[INTERNAL_ENERGY0]) + y[6]
+    if p[OIL] == 0.0:
+        return energy
+    o = int(p[OIL_OFFSET])
+    volumes = (p[LOWER_VOLUME0] - p[AREA] * y[0], p[INNER_VOLUME0] + p[SPOOL_AREA] * y[2],
+               p[UPPER_VOLUME0] - p[SPOOL_AREA] * y[2] - volume)
+    pressures = (y[o], y[o + 1], p_upper)
+    e0 = _compression_energy(p[OIL_P0], p[K_OIL], p[AIR_FRACTION], p[OIL_REFERENCE_PRESSURE],
+                             p[OIL_DENSITY])
+    for k in range(3):
+        e = _compression_energy(pressures[k], p[K_OIL], p[AIR_FRACTION],
+                                p[OIL_REFERENCE_PRESSURE], p[OIL_DENSITY])
+        energy += volumes[k] / _oil_volume(p, pressures[k]) * (e - e0)
+    return energy
 
 
 @_jit
@@ -413,7 +665,7 @@ def _sample(p, t, y, net, out):
     out[SPOOL_TRAVEL_MAX] = max(out[SPOOL_TRAVEL_MAX], y[2])
     out[SPOOL_SPEED_MAX] = max(out[SPOOL_SPEED_MAX], abs(y[3]))
     rho, mu = p[DENSITY], p[VISCOSITY]
-    q_flow_hole = net[Q_IN] - net[Q_DAMPING]
+    q_flow_hole = net[Q_FLOW]
     reynolds = (_hole_reynolds(net[Q_DAMPING], p[D_DAMPING], rho, mu, p[N_DAMPING]),
                 _hole_reynolds(q_flow_hole, p[D_FLOW], rho, mu, p[N_FLOW]),
                 _hole_reynolds(net[Q_SPOOL], p[D_SPOOL], rho, mu, p[N_SPOOL]),
@@ -422,7 +674,7 @@ def _sample(p, t, y, net, out):
     for k in range(5):
         out[REYNOLDS_OUT[k]] = max(out[REYNOLDS_OUT[k]], reynolds[k])
     balance = (out[ENERGY0] - mechanical_energy(p, y[0], y[1], y[2], y[3])
-               - stored_energy(p, y[0]) - y[4])
+               - stored_energy_state(p, y, net[P_UPPER]) - y[4])
     out[ENERGY_RESIDUAL] = max(out[ENERGY_RESIDUAL], abs(balance))
     out[SAMPLES] += 1.0
 
@@ -430,7 +682,7 @@ def _sample(p, t, y, net, out):
 @_jit
 def _sample_state(p, t, y, mode, net, out):
     """Evaluate the network at ``y`` in ``mode`` and fold the sample into ``out``."""
-    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    evaluate_state(p, y, mode, net)
     _sample(p, t, y, net, out)
 
 
@@ -468,7 +720,7 @@ def _watched(k, mode):
 @_jit
 def _dense(y_old, h, q, theta, y):
     """The step's dense output (scipy's RkDenseOutput) at the fraction ``theta`` into ``y``."""
-    for i in range(5):
+    for i in range(y_old.shape[0]):
         acc = 0.0
         power = theta
         for j in range(4):
@@ -482,7 +734,7 @@ def _event_at(p, k, mode, t_old, y_old, h, q, t, y, net):
     """Event ``k``'s function at instant ``t`` of the step (state into ``y``)."""
     _dense(y_old, h, q, (t - t_old) / h, y)
     if k == VALVE_OPENS or k == LEAVES:
-        evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+        evaluate_state(p, y, mode, net)
     return _event_value(p, k, y, mode, net)
 
 
@@ -537,7 +789,7 @@ def _peak_value(p, c, y, mode, net):
         return y[2]
     if c == 3:
         return abs(y[3])
-    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    evaluate_state(p, y, mode, net)
     if c == 0:
         return net[P_LOWER] * p[AREA]
     if c == 1:
@@ -615,7 +867,7 @@ def _step_work(p, mode, y_old, h, q, theta_end, force_start, force_end, v_end, y
     the dense output: the integral of F dx whose trapezoid over the samples the reference takes
     where a landing has no maximum stroke)."""
     _dense(y_old, h, q, 0.5 * theta_end, y)
-    evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+    evaluate_state(p, y, mode, net)
     middle = net[P_LOWER] * p[AREA] * y[1]
     return theta_end * h / 6.0 * (force_start * y_old[1] + 4.0 * middle + force_end * v_end)
 
@@ -657,7 +909,7 @@ def _initial_step(p, t0, y0, f0, mode, t_bound, max_step, rtol, atol, net):
     interval = t_bound - t0
     h0 = min(h0, interval)
     y1 = y0 + h0 * f0
-    f1 = np.empty(5)
+    f1 = np.empty(y0.shape[0])
     _rate(p, y1, mode, net, f1)
     d2 = _rms((f1 - f0) / scale) / h0
     if d1 <= 1e-15 and d2 <= 1e-15:
@@ -677,9 +929,176 @@ def _next_mode(p, y, event, net):
         y[3] = 0.0
         y[4] += loss
         mode = SEATED if event == SEATS else AT_TOP
-        evaluate(p, y[0], y[1], y[2], y[3], mode, net)
+        evaluate_state(p, y, mode, net)
         return mode if net[REACTION] > 0.0 else FREE
     return FREE
+
+
+# RODAS (Hairer & Wanner, Solving Ordinary Differential Equations II, 2nd ed. 1996, sec. IV.7,
+# their code rodas.f, METH = 1): gamma, a_ij (stage arguments), c_ij (stage couplings, over h).
+RODAS_GAMMA = 0.25
+RODAS_A = ((1.544, 0.0, 0.0, 0.0),
+           (0.9466785280815826, 0.2557011698983284, 0.0, 0.0),
+           (3.314825187068521, 2.896124015972201, 0.9986419139977817, 0.0),
+           (1.221224509226641, 6.019134481288629, 12.53708332932087, -0.6878860361058950))
+RODAS_C = ((-5.6688, 0.0, 0.0, 0.0, 0.0),
+           (-2.430093356833875, -0.2063599157091915, 0.0, 0.0, 0.0),
+           (-0.1073529058151375, -9.594562251023355, -20.47028614809616, 0.0, 0.0),
+           (7.496443313967647, -10.24680431464352, -33.99990352819905, 11.70890893206160, 0.0),
+           (8.083246795921522, -7.981132988064893, -31.52159432874371, 16.31930543123136,
+            -6.058818238834054))
+RODAS_SAFETY, RODAS_GROWTH_MAX, RODAS_SHRINK_MAX = 0.9, 6.0, 5.0   # rodas.f's defaults
+JACOBIAN_STEP = math.sqrt(np.finfo(float).eps)
+TABLE_MISSES = 20
+"""Attempts of one RODAS step whose stages leave the gas's table, each 5x shorter, before the
+landing stops with LEAVES_TABLE (a stage of a long step may leave it where the solution does
+not); so does a step shortened below round-off after such an attempt."""
+
+
+@_jit
+def _jacobian(p, y, f0, mode, atol, rtol, jac, y_shift, f_shift, net):
+    """df/dy at ``y`` (``f0`` = f(y)) by forward differences into ``jac`` (column j: state j
+    moved by sqrt(eps) of max(|y_j|, atol_j / rtol)); the quadratures (the dissipated energy,
+    the heat given to the wall), which no rate depends on, have zero columns."""
+    n = y.shape[0]
+    y_shift[:] = y
+    for j in range(n):
+        if j == 4 or (j == 6 and p[REAL_GAS] != 0.0):
+            jac[:, j] = 0.0
+            continue
+        delta = JACOBIAN_STEP * max(abs(y[j]), atol[j] / rtol)
+        y_shift[j] = y[j] + delta
+        delta = y_shift[j] - y[j]
+        _rate(p, y_shift, mode, net, f_shift)
+        for i in range(n):
+            jac[i, j] = (f_shift[i] - f0[i]) / delta
+        y_shift[j] = y[j]
+
+
+@_jit
+def _lu(a, pivots):
+    """LU factorisation of ``a`` in place with partial pivoting; False when singular."""
+    n = a.shape[0]
+    for c in range(n):
+        best = c
+        for r in range(c + 1, n):
+            if abs(a[r, c]) > abs(a[best, c]):
+                best = r
+        pivots[c] = best
+        if a[best, c] == 0.0 or not math.isfinite(a[best, c]):
+            return False
+        if best != c:
+            for j in range(n):
+                a[c, j], a[best, j] = a[best, j], a[c, j]
+        for r in range(c + 1, n):
+            a[r, c] /= a[c, c]
+            for j in range(c + 1, n):
+                a[r, j] -= a[r, c] * a[c, j]
+    return True
+
+
+@_jit
+def _lu_solve(a, pivots, b):
+    """Solve a x = b in place (``a``, ``pivots`` from :func:`_lu`)."""
+    n = a.shape[0]
+    for c in range(n):                  # the row swaps first (they moved whole rows)
+        b[c], b[pivots[c]] = b[pivots[c]], b[c]
+    for c in range(n):
+        for r in range(c + 1, n):
+            b[r] -= a[r, c] * b[c]
+    for r in range(n - 1, -1, -1):
+        acc = b[r]
+        for j in range(r + 1, n):
+            acc -= a[r, j] * b[j]
+        b[r] = acc / a[r, r]
+
+
+@_jit
+def _rosenbrock_step(p, y, f, mode, t, t_end, h_abs, min_step, rtol, atol, y_new, f_new, q,
+                     work, pivots, stages, net):
+    """One accepted step of RODAS (stiffly accurate, L-stable, order 4 with an embedded 3,
+    rodas.f's step control) from (t, y), f = f(y), the Jacobian by differences once a step:
+    (status, t_new, h, the next step's size); y_new, f_new = f(y_new) and the step's dense
+    output ``q`` (the cubic Hermite interpolant of y and f at its ends, in :func:`_dense`'s
+    form) filled."""
+    n = y.shape[0]
+    jac, lu, k = work[0], work[1], stages[:6]
+    y_stage, f_stage = stages[6], stages[7]
+    _jacobian(p, y, f, mode, atol, rtol, jac, y_stage, f_stage, net)
+    if p[TABLE_FAILED] != 0.0:
+        return LEAVES_TABLE, t, 0.0, h_abs
+    rejected = False
+    misses = 0
+    while True:
+        if h_abs < min_step:     # shortened to nothing: by the table's edge, or stuck
+            return (LEAVES_TABLE if misses > 0 else STEP_TOO_SMALL), t, 0.0, h_abs
+        t_new = min(t + h_abs, t_end)
+        h = t_new - t
+        for i in range(n):
+            for j in range(n):
+                lu[i, j] = -jac[i, j]
+            lu[i, i] += 1.0 / (h * RODAS_GAMMA)
+        solved = _lu(lu, pivots)
+        if solved:
+            k[0] = f
+            _lu_solve(lu, pivots, k[0])
+            for s in range(1, 6):
+                for i in range(n):
+                    acc = y[i]
+                    if s < 5:
+                        for j in range(s):
+                            acc += RODAS_A[s - 1][j] * k[j, i]
+                    else:
+                        acc = y_new[i] + k[4, i]      # the fifth stage's argument plus k5
+                    y_stage[i] = acc
+                if s == 4:
+                    y_new[:] = y_stage                 # kept for the sixth stage
+                _rate(p, y_stage, mode, net, f_stage)
+                if s == 5:
+                    y_new[:] = y_stage
+                for i in range(n):
+                    acc = 0.0
+                    for j in range(s):
+                        acc += RODAS_C[s - 1][j] * k[j, i]
+                    k[s, i] = f_stage[i] + acc / h
+                _lu_solve(lu, pivots, k[s])
+            norm = 0.0
+            for i in range(n):
+                y_new[i] += k[5, i]
+                scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
+                norm += (k[5, i] / scale) ** 2
+            norm = math.sqrt(norm / n)
+        else:
+            norm = np.inf
+        if norm <= 1.0:
+            _rate(p, y_new, mode, net, f_new)
+            if not math.isfinite(f_new.sum()):
+                norm = np.inf
+        if p[TABLE_FAILED] != 0.0:       # a stage left the gas's table: a smaller step
+            p[TABLE_FAILED] = 0.0
+            norm = np.inf
+            misses += 1
+            if misses > TABLE_MISSES:
+                return LEAVES_TABLE, t, 0.0, h_abs
+        if norm <= 1.0:
+            factor = max(1.0 / RODAS_GROWTH_MAX,
+                         min(RODAS_SHRINK_MAX, norm ** 0.25 / RODAS_SAFETY))
+            next_h = h / factor
+            if rejected:
+                next_h = min(next_h, h)
+            for i in range(n):
+                delta = (y_new[i] - y[i]) / h
+                q[i, 0] = f[i]
+                q[i, 1] = 3.0 * delta - 2.0 * f[i] - f_new[i]
+                q[i, 2] = f[i] + f_new[i] - 2.0 * delta
+                q[i, 3] = 0.0
+            return RUNNING, t_new, h, next_h
+        rejected = True
+        if math.isfinite(norm):
+            h_abs = h / max(1.0 / RODAS_GROWTH_MAX, min(RODAS_SHRINK_MAX,
+                                                        norm ** 0.25 / RODAS_SAFETY))
+        else:
+            h_abs = h / RODAS_SHRINK_MAX
 
 
 @_jit
@@ -693,12 +1112,16 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
         out[i] = -np.inf
     atol = rtol * atol_scale
     y = y_start.copy()
+    n = y.shape[0]
     out[ENERGY0] = mechanical_energy(p, 0.0, y[1], y[2], 0.0)
     net = np.empty(NET_SIZE)
     scratch = np.empty(NET_SIZE)
-    k = np.empty((7, 5))
-    y_new, y_event, f = np.empty(5), np.empty(5), np.empty(5)
-    q = np.empty((5, 4))
+    k = np.empty((7, n))
+    y_new, y_event, f = np.empty(n), np.empty(n), np.empty(n)
+    q = np.empty((n, 4))
+    stiff = p[OIL] != 0.0
+    work, pivots = np.empty((3, n, n)), np.empty(n, dtype=np.int64)
+    stages = np.empty((8, n))
     g_old, g_new, roots = np.empty(6), np.empty(6), np.empty(6)
     start, end = np.empty(PEAK_COUNT), np.empty(PEAK_COUNT)
     t = 0.0
@@ -715,55 +1138,63 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
             min_step = 10.0 * abs(np.nextafter(t, np.inf) - t)
             h_abs = min(h_abs, max_step)
             h_abs = max(h_abs, min_step)
-            rejected = False
-            while True:
-                if h_abs < min_step:
-                    status = STEP_TOO_SMALL
-                    break
-                t_new = min(t + h_abs, t_end)
-                h = t_new - t
-                k[0] = f
-                for s in range(1, 6):
-                    for i in range(5):
+            if stiff:
+                status, t_new, h, h_abs = _rosenbrock_step(
+                    p, y, f, mode, t, t_end, h_abs, min_step, rtol, atol, y_new, k[6], q,
+                    work, pivots, stages, net)
+            else:
+                rejected = False
+                while True:
+                    if h_abs < min_step:
+                        status = STEP_TOO_SMALL
+                        break
+                    t_new = min(t + h_abs, t_end)
+                    h = t_new - t
+                    k[0] = f
+                    for s in range(1, 6):
+                        for i in range(n):
+                            acc = 0.0
+                            for j in range(s):
+                                acc += a_tab[s, j] * k[j, i]
+                            y_new[i] = y[i] + h * acc
+                        _rate(p, y_new, mode, net, k[s])
+                    for i in range(n):
                         acc = 0.0
-                        for j in range(s):
-                            acc += a_tab[s, j] * k[j, i]
+                        for j in range(6):
+                            acc += b_tab[j] * k[j, i]
                         y_new[i] = y[i] + h * acc
-                    _rate(p, y_new, mode, net, k[s])
-                for i in range(5):
-                    acc = 0.0
-                    for j in range(6):
-                        acc += b_tab[j] * k[j, i]
-                    y_new[i] = y[i] + h * acc
-                _rate(p, y_new, mode, net, k[6])
-                norm = 0.0
-                for i in range(5):
-                    err = 0.0
-                    for j in range(7):
-                        err += e_tab[j] * k[j, i]
-                    scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
-                    norm += (h * err / scale) ** 2
-                norm = math.sqrt(norm / 5.0)
-                if norm < 1.0:
-                    factor = 10.0 if norm == 0.0 else min(10.0, 0.9 * norm ** -0.2)
-                    if rejected:
-                        factor = min(1.0, factor)
-                    h_abs *= factor
-                    break
-                h_abs *= max(0.2, 0.9 * norm ** -0.2)
-                rejected = True
+                    _rate(p, y_new, mode, net, k[6])
+                    norm = 0.0
+                    for i in range(n):
+                        err = 0.0
+                        for j in range(7):
+                            err += e_tab[j] * k[j, i]
+                        scale = atol[i] + max(abs(y[i]), abs(y_new[i])) * rtol
+                        norm += (h * err / scale) ** 2
+                    norm = math.sqrt(norm / n)
+                    if p[TABLE_FAILED] != 0.0:
+                        status = LEAVES_TABLE
+                        break
+                    if norm < 1.0:
+                        factor = 10.0 if norm == 0.0 else min(10.0, 0.9 * norm ** -0.2)
+                        if rejected:
+                            factor = min(1.0, factor)
+                        h_abs *= factor
+                        break
+                    h_abs *= max(0.2, 0.9 * norm ** -0.2)
+                    rejected = True
             if status != RUNNING:
                 break
             out[STEPS] += 1.0
-            for i in range(5):
+            for i in range(n):
                 if not math.isfinite(y_new[i]):
                     status = NOT_FINITE
             if p[SPLIT_FAILED] != 0.0:
                 status = SPLIT_FAILS
             if status != RUNNING:
                 break
-            # dense output of the step: Q = K^T P
-            for i in range(5):
+            # dense output of the step: Q = K^T P (the stiff step's is its own, filled)
+            for i in range(n if not stiff else 0):
                 for j in range(4):
                     acc = 0.0
                     for s in range(7):
@@ -802,15 +1233,14 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
                 _dense(y, h, q, (roots[e] - t) / h, y_event)
                 if e == MAX_STROKE and out[MS_FOUND] == 0.0:
                     out[MS_FOUND], out[MS_T] = 1.0, roots[e]
-                    for i in range(5):
-                        out[MS_X + i] = y_event[i]
+                    _store_state(y_event, out, MS_X, MS_EXTRA)
                 if e == VALVE_OPENS and out[VALVE_FOUND] == 0.0:
                     out[VALVE_FOUND], out[VALVE_T] = 1.0, roots[e]
                 _sample_state(p, roots[e], y_event, mode, scratch, out)
             if first_terminal >= 0:
                 theta_end = (t_terminal - t) / h
                 _dense(y, h, q, theta_end, y_new)
-                evaluate(p, y_new[0], y_new[1], y_new[2], y_new[3], mode, net)
+                evaluate_state(p, y_new, mode, net)
                 _peak_values(p, y_new, mode, net, end)
                 _locate_peaks(p, mode, t, y, h, q, theta_end, start, end, out, y_event,
                               scratch)
@@ -843,19 +1273,30 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
     else:
         status = CHATTERS
     out[STATUS], out[T_LAST], out[MODE_LAST] = status, t, mode
-    for i in range(5):
-        out[X_LAST + i] = y[i]
+    _store_state(y, out, X_LAST, X_EXTRA)
 
 
 @_jit
-def integrate_many(params, y_start, modes, t_end, rtol, max_step, a_tab, b_tab, e_tab, p_tab,
-                   atol_scale):
-    """Every landing of the batch (one row of ``params`` and ``y_start`` each); the OUT_SIZE
-    results of each, one row per landing."""
+def _store_state(y, out, first, first_extra):
+    """State ``y`` into ``out``: its five at ``first``, the physical model's at
+    ``first_extra``."""
+    for i in range(5):
+        out[first + i] = y[i]
+    for i in range(5, y.shape[0]):
+        out[first_extra + i - 5] = y[i]
+
+
+@_jit
+def integrate_many(params, table, y_start, modes, t_end, rtol, max_step, a_tab, b_tab, e_tab,
+                   p_tab, atol_scale):
+    """Every landing of the batch (one row of ``params`` and ``y_start`` each, the same state
+    size; ``table``: the real gas's, :mod:`lumped.gas_table`, or empty); the OUT_SIZE results
+    of each, one row per landing."""
     n = params.shape[0]
     out = np.empty((n, OUT_SIZE))
     for i in range(n):
-        integrate_landing(params[i], y_start[i], modes[i], t_end[i], rtol[i], max_step[i],
+        p = np.concatenate((params[i], table))
+        integrate_landing(p, y_start[i], modes[i], t_end[i], rtol[i], max_step[i],
                           a_tab, b_tab, e_tab, p_tab, atol_scale, out[i])
     return out
 
