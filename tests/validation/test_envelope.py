@@ -2,9 +2,11 @@
 same landings in process and on a LocalCluster of 2 workers, one clear error per bad spec, and
 an earlier result kept when a run is stopped."""
 import json
+import re
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -171,23 +173,39 @@ def test_a_bad_spec_is_one_error_naming_its_entry(tmp_path, capsys, text, messag
     assert not out.exists()
 
 
+def _landings_done(stderr_text: str) -> int:
+    """The largest count of finished landings in a tqdm bar's output (0 before the first)."""
+    counts = [int(n) for n in re.findall(r"\|\s*(\d+)/\d+", stderr_text)]
+    return max(counts, default=0)
+
+
 @pytest.mark.parametrize("jobs", ["1", "2"])
 def test_a_stopped_envelope_leaves_the_earlier_result(tmp_path, jobs):
     """Ctrl-C (SIGINT) during the landings (2^16 base samples: minutes of landings even on the
     compiled engine), in process or on a LocalCluster: the command ends
     within seconds, the earlier --out folder is as it was, no staging folder is left beside
-    it."""
+    it. The signal is sent once the progress bar shows finished landings: before that the
+    process may be inside numba's compilation, which holds a signal until it returns (tens of
+    seconds on a loaded machine), and the landings are what this test stops."""
     spec = _spec(tmp_path, SPEED + MASS)
     out = tmp_path / "out"
     assert main(["envelope", "--spec", str(spec), "--samples", "2", "--jobs", "1",
                  "--no-progress", "--no-figures", "--out", str(out)]) == 0
     before = {p.name: p.read_bytes() for p in out.iterdir()}
     process = subprocess.Popen([sys.executable, "-m", "validation.cli", "envelope", "--spec",
-                                str(spec), "--samples", "65536", "--jobs", jobs, "--no-progress",
+                                str(spec), "--samples", "65536", "--jobs", jobs,
                                 "--out", str(out)], cwd=ROOT, stderr=subprocess.PIPE,
-                               text=True)
-    time.sleep(6.0)
-    assert process.poll() is None, process.stderr.read()
+                               stdout=subprocess.DEVNULL, text=True)
+    stderr: list[str] = []
+    reader = threading.Thread(target=lambda: stderr.extend(iter(lambda: process.stderr.read(1),
+                                                                "")), daemon=True)
+    reader.start()
+    deadline = time.monotonic() + 300.0
+    while _landings_done("".join(stderr)) == 0 and time.monotonic() < deadline:
+        assert process.poll() is None, "".join(stderr)
+        time.sleep(0.2)
+    assert _landings_done("".join(stderr)) > 0, "no landing finished in 300 s"
+    assert process.poll() is None, "".join(stderr)
     process.send_signal(signal.SIGINT)
     assert process.wait(timeout=30) != 0
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
