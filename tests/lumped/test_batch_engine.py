@@ -20,6 +20,7 @@ of LandingMetrics except three, which are checked otherwise:
   larger.
 """
 import math
+import os
 
 import numpy as np
 import pandas as pd
@@ -45,6 +46,12 @@ OWN_CHECKS = ("reynolds_max_spool_holes", "reynolds_max_one_way_valve", "final_s
 ROUND_OFF_FLOOR = {"spool_stroke_max_m": 1e-12, "spool_speed_max_m_s": 1e-12}
 """Below these (m, m/s) a seated spool's travel and speed are round-off (LSODA's seated spool
 drifts to 1e-21 m), compared absolutely."""
+PHYSICAL_ROUND_OFF_FLOOR = {**ROUND_OFF_FLOOR,
+                            "spool_stroke_max_m": 10.0 * compiled.CONTACT_MARGIN_M}
+"""With compressible oil a spool that only grazes its seat moves by a few of the stop events'
+contact margins (lumped.integration.CONTACT_MARGIN_M, 1e-12 m) before its landing is found:
+row 41 of the physical 200 (RODAS 1.85e-12 m, LSODA 1.4e-16 m), travel the contact cannot
+resolve; compared absolutely below ten margins."""
 MODES = {compiled.SEATED: SpoolMode.SEATED, compiled.FREE: SpoolMode.FREE,
          compiled.AT_TOP: SpoolMode.AT_TOP}
 
@@ -91,7 +98,8 @@ def relative(a: pd.Series, b: pd.Series) -> pd.Series:
     return ((a - b).abs() / b.abs()).where(b != 0.0, (a - b).abs())
 
 
-def assert_agree(fast: pd.DataFrame, ref: pd.DataFrame, cases: pd.DataFrame) -> None:
+def assert_agree(fast: pd.DataFrame, ref: pd.DataFrame, cases: pd.DataFrame,
+                 floors: dict = ROUND_OFF_FLOOR) -> None:
     assert list(fast.columns) == list(ref.columns)
     assert (fast[ERROR_COLUMN] == ref[ERROR_COLUMN]).all()
     for flag in ("bottomed_out", "settled"):
@@ -104,8 +112,7 @@ def assert_agree(fast: pd.DataFrame, ref: pd.DataFrame, cases: pd.DataFrame) -> 
             continue            # no landing settled: no static values to compare
         rows = ref[column].notna() & (~ref["bottomed_out"] if column == "efficiency" else True)
         off = (fast[column][rows] - ref[column][rows]).abs()
-        within = (off <= AGREEMENT * ref[column][rows].abs()) | (off <= ROUND_OFF_FLOOR.get(
-            column, 0.0))
+        within = (off <= AGREEMENT * ref[column][rows].abs()) | (off <= floors.get(column, 0.0))
         assert within.all(), f"{column}: {relative(fast[column], ref[column]).max():.3g}"
     assert ((fast["final_speed_m_s"] - ref["final_speed_m_s"]).abs()
             <= AGREEMENT * cases["v0"]).all()
@@ -443,24 +450,31 @@ def test_compiled_physical_landings_agree_with_simulate():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=True, reason="open: one of these 200 landings (row 150, v0 5.44 m/s, "
-                   "31.9 t, bottoming out) has t_force_max_s 0.58 % from simulate's (16.192 "
-                   "against 16.286 ms, its force maximum within 2.3e-5): not yet explained "
-                   "(RODAS's cubic Hermite dense output on a flat peak, or two near-equal "
-                   "peaks); the other relative metrics (strokes, forces, pressures, overload, "
-                   "efficiencies, the inner holes', flow hole's, spool holes' and annulus' "
-                   "Reynolds maxima) of the 200 within 0.1 %, measured in three runs of rows; the "
-                   "spool's round-off floor and the own-check columns not measured there")
+@pytest.mark.skipif(os.environ.get("HPBUFFER_LONG_TESTS") != "1",
+                    reason="about 15 min (the reference path takes about 3 s a physical landing): "
+                           "run with HPBUFFER_LONG_TESTS=1")
 def test_200_random_physical_landings_agree_with_simulate():
     """Issue 15, acceptance 1, for the physical model: 200 random landings of
-    data/buffer_physical.toml within 0.1 % of lumped.simulate (about 15 min: the reference
-    path takes about 3 s a landing)."""
+    data/buffer_physical.toml within 0.1 % of lumped.simulate.
+
+    The time of the force maximum is ill-conditioned where the force has a flat peak or two
+    near-equal ones (a bottoming landing's touchdown peak and its end-of-stroke rise): where the
+    two engines' times differ by more than 0.1 %, the reference at rtol 1e-9 is the reference
+    (row 150 of this seed: simulate at its default tolerance 16.286 ms, at 1e-9 16.192 ms, the
+    compiled engine 16.192 ms; the force maximum itself the same within 2.3e-5)."""
     physical = lumped.load_buffer(PHYSICAL_PATH)
     cases = random_cases(physical, 200, seed=2018)
     fast = simulate_many(physical, cases, engine="compiled")
     ref = simulate_many(physical, cases, engine="reference")
     assert fast["bottomed_out"].any() and not fast["bottomed_out"].all()
-    assert_agree(fast, ref, cases)
+    ambiguous = (relative(fast["t_force_max_s"], ref["t_force_max_s"]) > AGREEMENT).to_numpy()
+    if ambiguous.any():
+        tight = simulate_many(physical, cases[ambiguous].assign(rtol=1e-9), engine="reference")
+        tight_force = tight["force_max_N"].to_numpy()
+        force = ref["force_max_N"].to_numpy()[ambiguous]
+        assert (np.abs(tight_force - force) <= AGREEMENT * force).all()   # same peak, other instant
+        ref.loc[ambiguous, "t_force_max_s"] = tight["t_force_max_s"].to_numpy()
+    assert_agree(fast, ref, cases, floors=PHYSICAL_ROUND_OFF_FLOOR)
 
 
 def test_a_stiff_landing_that_leaves_the_gas_table_fails_clearly(monkeypatch):
