@@ -173,6 +173,15 @@ def test_a_bad_spec_is_one_error_naming_its_entry(tmp_path, capsys, text, messag
     assert not out.exists()
 
 
+def _interruptible() -> None:
+    """In the child before exec: SIGINT unblocked and at its default disposition, as a shell
+    starts a command, whatever the test process's own signal state is (an ignored or blocked
+    SIGINT is inherited across exec, and Python then installs no KeyboardInterrupt; the whole
+    suite's process has been seen to pass one on, so that the command never saw the signal)."""
+    signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT})
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _landings_done(stderr_text: str) -> int:
     """The largest count of finished landings in a tqdm bar's output (0 before the first)."""
     counts = [int(n) for n in re.findall(r"\|\s*(\d+)/\d+", stderr_text)]
@@ -195,7 +204,8 @@ def test_a_stopped_envelope_leaves_the_earlier_result(tmp_path, jobs):
     process = subprocess.Popen([sys.executable, "-m", "validation.cli", "envelope", "--spec",
                                 str(spec), "--samples", "65536", "--jobs", jobs,
                                 "--out", str(out)], cwd=ROOT, stderr=subprocess.PIPE,
-                               stdout=subprocess.DEVNULL, text=True)
+                               stdout=subprocess.DEVNULL, text=True,
+                               preexec_fn=_interruptible)
     stderr: list[str] = []
     reader = threading.Thread(target=lambda: stderr.extend(iter(lambda: process.stderr.read(1),
                                                                 "")), daemon=True)
