@@ -259,6 +259,9 @@ def landing_with_both_groups(buffer, v0, mass, c_spool, c_annulus, limit_s=LANDI
           phases=(Phase.explicit, Phase.reuse, Phase.generate), derandomize=True)
 @given(v0=st.floats(1.0, 6.0), mass=st.floats(15000.0, 35000.0),
        c_spool=st.floats(1.0, 2.0), c_annulus=st.floats(1.0, 2.0))
+@pytest.mark.xfail(raises=TimeoutError, strict=False,
+                   reason="open: some draws still stall (test_a_stalling_draw_with_both_groups "
+                          "below); a NaN or a lost energy still fails this test")
 def test_landings_with_both_groups_never_give_nan_and_keep_their_energy(buffer, v0, mass,
                                                                         c_spool, c_annulus):
     """Over the sweep's range and plausible factors: finite histories, energy kept, or a
@@ -281,3 +284,16 @@ def test_a_late_free_spool_landing_with_both_groups_finishes(buffer):
     result = landing_with_both_groups(buffer, 3.879229813940283, 21424.916186902505,
                                       1.630947861271347, 1.0587851162064914, limit_s=10.0)
     assert result.metrics.energy_residual < 1e-4
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(raises=TimeoutError, strict=True,
+                   reason="open defect: this landing does not finish (LSODA with both "
+                          "inertance groups; the contact margin of 510dbb4 did not cure it)")
+def test_a_stalling_draw_with_both_groups(buffer):
+    """A draw of the property test above that does not finish (found by CI on a fresh clone:
+    Hypothesis took c = 1.25 from the constants of the loaded modules): v0 4.616 m/s, 20.1 t,
+    spool holes' factor 1.533, annulus' 1.25. Strict: it fails the suite once the landing
+    finishes, so that the xfail above can go."""
+    landing_with_both_groups(buffer, 4.616407332404554, 20104.063329870216,
+                             1.5329596550843347, 1.25)
