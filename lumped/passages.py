@@ -827,3 +827,116 @@ def annulus_pressure_drop_slope_Pa_s_m3(flow_rate_m3_s: float, inner_radius_m: f
     return annulus_pressure_drop_kernel(*_checked_annulus(
         flow_rate_m3_s, inner_radius_m, outer_radius_m, length_m, density_kg_m3,
         viscosity_Pa_s, inner_wall_speed_m_s))[1]
+
+
+# The gap between chambers of the bore's own diameter: area-ratio minor losses.
+#
+# Rennels & Hudson (2012), "Pipe Flow: A Practical and Comprehensive Guide", Wiley, ch. 13: the
+# loss coefficient of a square-edged orifice of diameter d0 and thickness t between an upstream
+# pipe d1 and a downstream pipe d2, on the orifice's velocity head (eq. 13.13, thick-edged; with
+# t = 0 the thin orifice of eq. 13.5), beta = d0/d1:
+#   lambda = 1 + 0.622 (1 - 0.215 beta^2 - 0.785 beta^5)       (jet contraction ratio, 1 / C_c)
+#   K = 0.0696 (1 - beta^5) lambda^2 + C_th (lambda - e)^2 + (1 - C_th) [(lambda - 1)^2 + (1 - e)^2]
+#   C_th = [1 - 0.5 (t / 1.4 d0)^2.5 - 0.5 (t / 1.4 d0)^3]^4.5, e = (d0/d2)^2, for t/d0 <= 1.4;
+#   beyond it K = 0.0696 (1 - beta^5) lambda^2 + (lambda - 1)^2 + (1 - e)^2 + f (t/d0 - 1.4).
+# C_th = 1 (thin): the jet leaves the orifice contracted and expands from its vena contracta;
+# C_th = 0 (t/d0 >= 1.4): it has reattached, the contraction's loss plus Borda-Carnot's (1 - e)^2.
+RH_CONTRACTION_COEFFICIENT = 0.622
+RH_CONTRACTION_BETA2 = 0.215
+RH_CONTRACTION_BETA5 = 0.785
+RH_INLET_MIXING_COEFFICIENT = 0.0696
+RH_REATTACHED_LENGTH_OVER_DIAMETER = 1.4
+"""t/d0 from which the jet has reattached (C_th = 0); wall friction acts beyond it."""
+
+
+def rennels_hudson_orifice_loss_kernel(upstream_area_ratio: float, downstream_area_ratio: float,
+                                       length_over_diameter: float) -> float:
+    """Unchecked kernel of :func:`rennels_hudson_orifice_loss_coefficient`."""
+    b2, e = upstream_area_ratio, downstream_area_ratio
+    b5 = b2 * b2 * math.sqrt(b2)
+    contraction = 1.0 + RH_CONTRACTION_COEFFICIENT * (1.0 - RH_CONTRACTION_BETA2 * b2
+                                                      - RH_CONTRACTION_BETA5 * b5)
+    mixing = RH_INLET_MIXING_COEFFICIENT * (1.0 - b5) * contraction * contraction
+    reattached = (contraction - 1.0) ** 2 + (1.0 - e) ** 2
+    x = length_over_diameter / RH_REATTACHED_LENGTH_OVER_DIAMETER
+    if x >= 1.0:
+        return mixing + reattached
+    thin = (1.0 - 0.5 * x ** 2.5 - 0.5 * x ** 3) ** 4.5
+    return mixing + thin * (contraction - e) ** 2 + (1.0 - thin) * reattached
+
+
+def rennels_hudson_orifice_loss_coefficient(upstream_area_ratio: float,
+                                            downstream_area_ratio: float,
+                                            length_over_diameter: float) -> float:
+    """Loss coefficient of a square-edged orifice between two pipes, Rennels & Hudson (2012).
+
+    Parameters
+    ----------
+    upstream_area_ratio : float
+        beta^2 = (d0/d1)^2, the orifice's area over the upstream pipe's, in (0, 1].
+    downstream_area_ratio : float
+        (d0/d2)^2, the orifice's area over the downstream pipe's, in (0, 1].
+    length_over_diameter : float
+        t/d0, the orifice's thickness over its (hydraulic) diameter, >= 0.
+
+    Returns
+    -------
+    float
+        K on the orifice's velocity head, dP = K rho V0^2 / 2 (eq. 13.13; module comment above
+        :data:`RH_CONTRACTION_COEFFICIENT`), without the wall friction beyond
+        t/d0 = RH_REATTACHED_LENGTH_OVER_DIAMETER (the caller adds it). For turbulent flow.
+    """
+    for name, value in (("upstream_area_ratio", upstream_area_ratio),
+                        ("downstream_area_ratio", downstream_area_ratio)):
+        if not 0.0 < _require_finite(name, value) <= 1.0:
+            raise ParameterError(f"{name} must lie in (0, 1], got {value!r}")
+    ratio = _require_finite("length_over_diameter", length_over_diameter)
+    if ratio < 0.0:
+        raise ParameterError(f"length_over_diameter must be >= 0, got {length_over_diameter!r}")
+    return rennels_hudson_orifice_loss_kernel(float(upstream_area_ratio),
+                                              float(downstream_area_ratio), ratio)
+
+
+def annulus_bore_area_ratio(r_i: float, r_o: float) -> float:
+    """Gap area over the area of a chamber spanning the bore r_o, (r_o^2 - r_i^2) / r_o^2."""
+    return annulus_flow_area_m2(r_i, r_o) / (math.pi * r_o * r_o)
+
+
+def annulus_bore_pressure_drop_parts_kernel(q: float, r_i: float, r_o: float, length: float,
+                                            rho: float, mu: float, u: float = 0.0
+                                            ) -> tuple[float, float, float]:
+    """(dP, d(dP)/dQ, the friction part of dP) of :func:`annulus_bore_pressure_drop_Pa` (Pa,
+    Pa s m^-3, Pa; unchecked)."""
+    friction, friction_slope = annulus_friction_drop_kernel(q, r_i, r_o, length, rho, mu, u)
+    d_h = 2.0 * (r_o - r_i)
+    share = max(0.0, 1.0 - RH_REATTACHED_LENGTH_OVER_DIAMETER * d_h / length)
+    s = annulus_bore_area_ratio(r_i, r_o)
+    area = annulus_flow_area_m2(r_i, r_o)
+    minor = rennels_hudson_orifice_loss_kernel(s, s, length / d_h) * rho / (area * area)
+    friction *= share
+    return (friction + 0.5 * minor * q * abs(q), share * friction_slope + minor * abs(q),
+            friction)
+
+
+def annulus_bore_pressure_drop_Pa(flow_rate_m3_s: float, inner_radius_m: float,
+                                  outer_radius_m: float, length_m: float, density_kg_m3: float,
+                                  viscosity_Pa_s: float, inner_wall_speed_m_s: float = 0.0
+                                  ) -> float:
+    """Pressure drop of the annular gap between chambers that span its bore (area-ratio losses).
+
+    The gap law of :func:`annulus_pressure_drop_Pa` with its minor losses K_in + K_out = 1.5 (a
+    gap between chambers much larger than it) replaced by those of a square-edged orifice of the
+    gap's hydraulic diameter D_h = 2 (r_o - r_i) and length L in a straight pipe of the bore's
+    area (Rennels & Hudson 2012, eq. 13.13, :func:`rennels_hudson_orifice_loss_coefficient`, both
+    area ratios s = (r_o^2 - r_i^2) / r_o^2): the contraction into the gap, the jet's expansion
+    from its vena contracta while it has not reattached (L/D_h < 1.4) and Borda-Carnot's
+    (1 - s)^2 once it has. The wall friction (the same laminar-to-turbulent gap friction with
+    the Couette drag) acts over the reattached length max(0, L - 1.4 D_h), as in the source.
+    In the limit s -> 0 of a long gap the minor losses are 1.570 (the source's 0.183 + 0.387 +
+    1) against the default law's 1.5.
+
+    Parameters and return as :func:`annulus_pressure_drop_Pa` (SI units; dP in Pa).
+    """
+    return annulus_bore_pressure_drop_parts_kernel(*_checked_annulus(
+        flow_rate_m3_s, inner_radius_m, outer_radius_m, length_m, density_kg_m3,
+        viscosity_Pa_s, inner_wall_speed_m_s))[0]
