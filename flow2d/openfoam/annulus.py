@@ -136,7 +136,9 @@ def annulus_wedge_case(geometry: PassageGeometry, flow_rate_m3_s: float, *,
                        wedge_angle_deg: float = DEFAULT_WEDGE_ANGLE_deg,
                        max_iterations: int = ANNULUS_MAX_ITERATIONS,
                        resistance_tolerance: float = DEFAULT_RESISTANCE_TOLERANCE,
-                       downstream_bore_radii: float | None = None) -> AnnulusWedgeCase:
+                       downstream_bore_radii: float | None = None,
+                       inlet_profile: InletProfile | str = InletProfile.DEVELOPED
+                       ) -> AnnulusWedgeCase:
     """The wedge case of flow2d's annulus between chambers for ``geometry`` (an annulus
     ``PassageGeometry``: r_i, r_o, L, wall speed) at ``flow_rate_m3_s`` (> 0), on flow2d's mesh
     at ``refine`` (or ``cells_across``); a ``CaseError`` names a bad parameter.
@@ -144,7 +146,7 @@ def annulus_wedge_case(geometry: PassageGeometry, flow_rate_m3_s: float, *,
     ``downstream_bore_radii``: the downstream chamber lengthened to this many bore radii (its
     cells continue flow2d's growth up to MAX_EXTENSION_CELL_IN_BORE_RADII r_o at flow2d's 16
     cells across, in proportion to the cell size elsewhere); None keeps flow2d's (the matched
-    mesh)."""
+    mesh). ``inlet_profile``: ``developed`` (the laminar pipe profile of the bore) or ``plug``."""
     if not geometry.is_annulus:
         raise CaseError(f"annulus_wedge_case needs the annulus, got passage {geometry.name!r}")
     if not flow_rate_m3_s > 0.0:
@@ -162,6 +164,11 @@ def annulus_wedge_case(geometry: PassageGeometry, flow_rate_m3_s: float, *,
     except ValueError:
         raise CaseError(f"turbulence must be one of {[t.value for t in Turbulence]}, got "
                         f"{turbulence!r}") from None
+    try:
+        profile = InletProfile(inlet_profile)
+    except ValueError:
+        raise CaseError(f"inlet_profile must be one of {[t.value for t in InletProfile]}, got "
+                        f"{inlet_profile!r}") from None
     flow2d_case = passage_case(geometry, flow_rate_m3_s, viscosity_Pa_s, density_kg_m3, refine,
                                cells_across)
     p = flow2d_case.parameters
@@ -180,7 +187,7 @@ def annulus_wedge_case(geometry: PassageGeometry, flow_rate_m3_s: float, *,
     return AnnulusWedgeCase(ri, ro, length, lc, downstream, float(flow_rate_m3_s),
                             float(geometry.wall_speed_m_s), float(viscosity_Pa_s),
                             float(density_kg_m3), int(p["cells_across"]), wedge, model,
-                            max_iterations, float(resistance_tolerance))
+                            max_iterations, float(resistance_tolerance), profile)
 
 
 def _extended(nodes: tuple, end_m: float, max_cell_m: float) -> tuple:

@@ -12,7 +12,8 @@ from flow2d.openfoam import openfoam_available
 from lumped.datafile import DATA_DIR
 from lumped.passages import annulus_conductance_kernel, couette_flow_rate_kernel
 from validation.calibration.factors import history_row
-from validation.checks.stroke import ANNULUS_GATING_AREA_RATIO, annulus_point_checks
+from validation.checks.stroke import (ANNULUS_GATING_AREA_RATIO, INLET_SPREAD_MAX,
+                                      annulus_point_checks)
 from validation.studies import annulus_cfd, stroke
 
 REQUIRE = os.environ.get("HPBUFFER_REQUIRE_OPENFOAM") == "1"
@@ -86,6 +87,48 @@ def test_the_gap_law_gates_only_where_its_minor_losses_apply():
     check = annulus_point_checks(wide)[0]
     assert not check.gating and "Borda-Carnot" in check.note
     assert not any(c.gating for c in annulus_point_checks(point)[1:])
+
+
+def sst_point(spread):
+    """A narrow-gap SST point (the law's premise holds) with the given inflow uncertainty."""
+    return stroke.StrokePoint(0.05, 0.1, "annulus", 1e-2, 6e3, "annulus_sst", 1.0e5, 1.0e5,
+                              1.0e3, 30.0, ANNULUS_GATING_AREA_RATIO / 2, True, 1.1e5, spread)
+
+
+def test_an_sst_reference_must_know_its_inflow_to_half_the_tolerance():
+    """The gate is the reference's own validity, fixed before any ratio is seen: an SST run whose
+    drop moves by more than INLET_SPREAD_MAX with the inlet profile, or whose inlet study is
+    missing, checks nothing (shown, with the reason); the bore-ratio law is always shown."""
+    assert annulus_point_checks(sst_point(INLET_SPREAD_MAX / 2))[0].gating
+    for spread, words in ((2 * INLET_SPREAD_MAX, "inflow uncertainty"),
+                          (math.nan, "not measured")):
+        check = annulus_point_checks(sst_point(spread))[0]
+        assert not check.gating and words in check.note
+    for spread in (0.0, 0.3):
+        bore = [c for c in annulus_point_checks(sst_point(spread))
+                if c.name.startswith("stroke_dp_bore_")]
+        assert len(bore) == 1 and not bore[0].gating
+        assert bore[0].value == pytest.approx(1.0e5 / 1.1e5)
+
+
+def test_every_sst_point_has_its_plug_inlet_run(study, landing):
+    """The inlet study (annulus_cfd.INLET_STUDY): each stored SST point run again at the same
+    instant, mesh and flow with a plug inlet, settled, with its spread against the stored one."""
+    _, result = landing
+    plug = study.inlet_studies[annulus_cfd.INLET_STUDY]
+    sst = [p for p in study.points if p.turbulence == "kOmegaSST"]
+    assert sst and len(plug) == len(sst)
+    for point in sst:
+        twin = [q for q in plug if abs(q.time_s - point.time_s) <= 1e-9]
+        assert len(twin) == 1, point.key
+        q = twin[0]
+        assert q.inlet_profile == "plug" and q.key == point.key + "_plug"
+        assert q.cells == point.cells and q.matches(history_row(result.history, q.time_s))
+        assert q.converged == (q.resistance_change <= 1e-4), q.key
+        assert study.inlet_spread(point) == pytest.approx(
+            abs(q.dp_passage_Pa / point.dp_passage_Pa - 1.0), rel=1e-12)
+    laminar = [p for p in study.points if p.turbulence == "laminar"]
+    assert laminar and all(math.isnan(study.inlet_spread(p)) for p in laminar)
 
 
 @pytest.mark.skipif(not (openfoam_available() or REQUIRE),

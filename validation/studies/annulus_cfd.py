@@ -30,7 +30,8 @@ from flow2d.openfoam.annulus import (DOWNSTREAM_PLANES, RECOVERY_CHAMBER_IN_BORE
                                      UPSTREAM_PLANES, annulus_wedge_case, run_annulus_case,
                                      write_annulus_case)
 from flow2d.openfoam.case import (DEFAULT_RESISTANCE_TOLERANCE, DEFAULT_WEDGE_ANGLE_deg,
-                                  INLET_MIXING_LENGTH_PER_DIAMETER, INLET_TURBULENCE_INTENSITY)
+                                  INLET_MIXING_LENGTH_PER_DIAMETER, INLET_TURBULENCE_INTENSITY,
+                                  InletProfile)
 from flow2d.openfoam.dictionaries import NUT_WALL_FUNCTION
 from lumped.datafile import DATA_DIR, write_text_atomic
 from lumped.errors import ParameterError
@@ -50,6 +51,13 @@ POINT_CELLS_ACROSS = 16
 MESH_STUDIES = {"laminar": (0.12712, (8, 11, 16)), "kOmegaSST": (0.01388, (16, 23, 32))}
 """Mesh studies: instant (s, rounded as :func:`validation.studies.stroke.instants`) and the
 cells across the gap of the three meshes (refinement ratio about sqrt 2)."""
+INLET_STUDY = "plug_inlet"
+"""The inlet study: every k-omega SST point run again with a plug (uniform) inlet instead of the
+bore's developed laminar profile. The chambers are 40 gaps long (3-13 bore radii at the wide
+gaps), too short for the flow to forget its inlet at the bore's Re 4,000-17,000, so the
+passage's drop depends on what arrives at the spool's face; the two profiles bracket it (a
+developed turbulent profile lies between them). Their spread is the reference's inflow
+uncertainty, which the GCI does not contain."""
 MATCH_RTOL = 1e-6
 """A stored point matches the landing's instant when its flow, radii, length and wall speed
 agree to this (relative); otherwise the landing changed and the study must be re-run."""
@@ -109,10 +117,13 @@ class AnnulusPoint:
     openfoam_version: str = ""
     wall_time_s: float = math.nan
     settings: dict = field(default_factory=dict)
+    inlet_profile: str = InletProfile.DEVELOPED.value
 
     @property
     def key(self) -> str:
-        return f"annulus_t{1e3 * self.time_s:.3f}ms_n{self.cells_across}"
+        suffix = "" if self.inlet_profile == InletProfile.DEVELOPED.value else (
+            f"_{self.inlet_profile}")
+        return f"annulus_t{1e3 * self.time_s:.3f}ms_n{self.cells_across}{suffix}"
 
     @property
     def area_ratio(self) -> float:
@@ -135,7 +146,7 @@ def regime(reynolds: float) -> Turbulence:
     return Turbulence.LAMINAR if reynolds <= LAMINAR_MAX_REYNOLDS else Turbulence.K_OMEGA_SST
 
 
-def settings(turbulence: str) -> dict:
+def settings(turbulence: str, inlet_profile: str = InletProfile.DEVELOPED.value) -> dict:
     """The settings a point records with its numbers."""
     out = {"solver": "simpleFoam (SIMPLEC), " + (
                "laminar, central convection" if turbulence == "laminar" else
@@ -144,7 +155,9 @@ def settings(turbulence: str) -> dict:
                    "gap/n at the gap's corners), blockMesh layout 'annulus'",
            "chambers": f"radius r_o (the bore); upstream {ANNULUS_CHAMBER_LENGTH_IN_GAPS:g} "
                        f"gaps, downstream {RECOVERY_CHAMBER_IN_BORE_RADII:g} bore radii",
-           "inlet_profile": "developed pipe profile of the bore",
+           "inlet_profile": ("developed pipe profile of the bore"
+                             if inlet_profile == InletProfile.DEVELOPED.value else
+                             "plug (uniform) on the bore"),
            "wedge_angle_deg": DEFAULT_WEDGE_ANGLE_deg,
            "resistance_tolerance": DEFAULT_RESISTANCE_TOLERANCE,
            "passage_drop": f"chamber mean-pressure lines through z = -{UPSTREAM_PLANES} Lc and "
@@ -156,8 +169,10 @@ def settings(turbulence: str) -> dict:
 
 
 def run_point(buffer, row, cells_across: int = POINT_CELLS_ACROSS, install=None,
-              time_s: float | None = None) -> AnnulusPoint:
-    """The OpenFOAM run of the annulus at one history row of the landing (module docstring)."""
+              time_s: float | None = None,
+              inlet_profile: str = InletProfile.DEVELOPED.value) -> AnnulusPoint:
+    """The OpenFOAM run of the annulus at one history row of the landing (module docstring),
+    with the bore's developed laminar profile on the inlet or a plug (``inlet_profile``)."""
     install = install or find_openfoam()
     mu, rho = buffer.oil.viscosity_Pa_s, buffer.oil.density_kg_m3
     q = float(row["q_annulus_m3_s"])
@@ -172,7 +187,8 @@ def run_point(buffer, row, cells_across: int = POINT_CELLS_ACROSS, install=None,
     model = regime(reynolds)
     case = annulus_wedge_case(geometry, q, viscosity_Pa_s=mu, density_kg_m3=rho,
                               cells_across=cells_across, turbulence=model,
-                              downstream_bore_radii=RECOVERY_CHAMBER_IN_BORE_RADII)
+                              downstream_bore_radii=RECOVERY_CHAMBER_IN_BORE_RADII,
+                              inlet_profile=inlet_profile)
     with tempfile.TemporaryDirectory(prefix="hpbuffer-annulus-") as scratch:
         folder = write_annulus_case(case, Path(scratch) / "case")
         result = run_annulus_case(case, folder, install)
@@ -184,17 +200,19 @@ def run_point(buffer, row, cells_across: int = POINT_CELLS_ACROSS, install=None,
         result.dp_Pa, result.dp_passage_Pa, result.iterations, result.resistance_change,
         result.converged, tuple(result.y_plus.get("moving_wall", nan3)),
         tuple(result.y_plus.get("wall", nan3)), dict(result.initial_residuals),
-        result.continuity_error, install.version, result.wall_time_s, settings(model.value))
+        result.continuity_error, install.version, result.wall_time_s,
+        settings(model.value, case.inlet_profile.value), case.inlet_profile.value)
 
 
 @dataclass(frozen=True)
 class AnnulusStudy:
-    """The stored points, the mesh studies (name -> three points, coarse to fine) and the
-    command that wrote them."""
+    """The stored points, the mesh studies (name -> three points, coarse to fine), the command
+    that wrote them and the inlet study (INLET_STUDY -> the SST points with a plug inlet)."""
     params: str
     points: tuple[AnnulusPoint, ...]
     mesh_studies: dict
     command: str = ""
+    inlet_studies: dict = field(default_factory=dict)
 
     def point_at(self, time_s: float) -> AnnulusPoint | None:
         """The stored point of the instant ``time_s`` (to 1e-9 s), or None."""
@@ -203,12 +221,23 @@ class AnnulusStudy:
                 return point
         return None
 
+    def inlet_spread(self, point: AnnulusPoint) -> float:
+        """|ΔP_plug / ΔP_developed - 1| of the inlet study at ``point``'s instant and mesh (NaN
+        where the study has no such run: laminar points)."""
+        for other in self.inlet_studies.get(INLET_STUDY, ()):
+            if abs(other.time_s - point.time_s) <= 1e-9 and \
+                    other.cells_across == point.cells_across:
+                return abs(other.dp_passage_Pa / point.dp_passage_Pa - 1.0)
+        return math.nan
+
 
 def write_study(path: str | Path, study: AnnulusStudy) -> Path:
     """Write the study as JSON, atomically."""
     record = {"params": study.params, "command": study.command,
               "points": [_row(p) for p in study.points],
-              "mesh_studies": {k: [_row(p) for p in v] for k, v in study.mesh_studies.items()}}
+              "mesh_studies": {k: [_row(p) for p in v] for k, v in study.mesh_studies.items()},
+              "inlet_studies": {k: [_row(p) for p in v]
+                                for k, v in study.inlet_studies.items()}}
     write_text_atomic(path, json.dumps(record, indent=1) + "\n")
     return Path(path)
 
@@ -239,7 +268,9 @@ def load_study(path: str | Path = STUDY_FILE) -> AnnulusStudy:
         raw = json.loads(path.read_text(encoding="utf-8"))
         return AnnulusStudy(raw["params"], tuple(_point(r, path) for r in raw["points"]),
                             {k: tuple(_point(r, path) for r in v)
-                             for k, v in raw["mesh_studies"].items()}, raw.get("command", ""))
+                             for k, v in raw["mesh_studies"].items()}, raw.get("command", ""),
+                            {k: tuple(_point(r, path) for r in v)
+                             for k, v in raw.get("inlet_studies", {}).items()})
     except (json.JSONDecodeError, KeyError) as error:
         raise ParameterError(f"{path}: not an annulus study file ({error})") from None
 

@@ -24,8 +24,11 @@ data/annulus_stroke.json (:mod:`validation.studies.annulus_cfd`, one per instant
 instant's own gap, wall speed and lumped flow; laminar to gap Re 1000, k-omega SST above,
 ``annulus_transition`` where the laminar-equivalent Re* is below 2000), against the physical
 model's gap law (exact laminar annulus with Couette drag joined to Churchill's friction, K_in +
-K_out = 1.5) and the paper's exact laminar annulus. A stored point whose flow or gap no longer
-matches the landing is left out (named in ``missing``). The one-way valve is closed during
+K_out = 1.5) and the paper's exact laminar annulus; beside them (shown) the same gap law with
+the area-ratio minor losses of a square-edged orifice in a pipe of the bore's area
+(``lumped.passages.annulus_bore_pressure_drop_Pa``, Rennels & Hudson 2012), and the stored
+run's inflow uncertainty (the plug-inlet run of ``annulus_cfd.INLET_STUDY``). A stored point
+whose flow or gap no longer matches the landing is left out (named in ``missing``). The one-way valve is closed during
 compression.
 
 Pictures (:func:`pictures`): the pressure field of a spool hole at flow2d's laminar reach (the
@@ -49,6 +52,7 @@ from lumped.datafile import DATA_DIR, read_toml
 from lumped.discharge import PassageTable, hole_correction
 from lumped.errors import ParameterError
 from lumped.passages import (PIPE_LAMINAR_FRICTION_CONSTANT, annulus_conductance_kernel,
+                             annulus_bore_pressure_drop_parts_kernel,
                              annulus_laminar_friction_constant, annulus_pressure_drop_parts_kernel,
                              couette_flow_rate_kernel, hagen_poiseuille_kernel,
                              law_discharge_coefficient, orifice_pressure_drop_kernel)
@@ -90,6 +94,12 @@ class StrokePoint:
         The annulus only: gap area over the bore's chamber area (NaN for holes).
     converged : bool
         Whether the CFD run settled (stored annulus runs; True for the holes' sources).
+    dp_bore_Pa : float
+        The annulus only: the gap law with the bore's area-ratio minor losses
+        (``annulus_bore_pressure_drop_Pa``); NaN for holes.
+    inlet_spread : float
+        The annulus only: |ΔP_CFD with a plug inlet / ΔP_CFD - 1| (the stored inlet study; NaN
+        where it has no run, as for the laminar points).
     """
     time_s: float
     stroke_m: float
@@ -103,10 +113,16 @@ class StrokePoint:
     length_over_diameter: float
     area_ratio: float = math.nan
     converged: bool = True
+    dp_bore_Pa: float = math.nan
+    inlet_spread: float = math.nan
 
     @property
     def ratio_physical(self) -> float:
         return self.dp_cfd_Pa / self.dp_physical_Pa
+
+    @property
+    def ratio_bore(self) -> float:
+        return self.dp_cfd_Pa / self.dp_bore_Pa
 
     @property
     def ratio_laminar(self) -> float:
@@ -255,11 +271,13 @@ def annulus_point(buffer, row, study, time_s: float) -> StrokePoint | None:
     q, ri, ro = stored.flow_rate_m3_s, stored.inner_radius_m, stored.outer_radius_m
     length, u = stored.length_m, stored.wall_speed_m_s
     physical = annulus_pressure_drop_parts_kernel(q, ri, ro, length, rho, mu, u)[0]
+    bore = annulus_bore_pressure_drop_parts_kernel(q, ri, ro, length, rho, mu, u)[0]
     laminar = (q - couette_flow_rate_kernel(ri, ro, u)) / annulus_conductance_kernel(
         ri, ro, length, mu)
     return StrokePoint(float(row["time_s"]), float(row["stroke_m"]), "annulus", q,
                        stored.reynolds, annulus_source(stored), stored.dp_passage_Pa, physical,
-                       laminar, length / (2.0 * (ro - ri)), stored.area_ratio, stored.converged)
+                       laminar, length / (2.0 * (ro - ri)), stored.area_ratio, stored.converged,
+                       bore, study.inlet_spread(stored))
 
 
 def annulus_source(point) -> str:

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pandas as pd
 
-from validation.checks.stroke import ANNULUS_GATING_AREA_RATIO, STROKE_TOLERANCE
+from validation.checks.stroke import (ANNULUS_GATING_AREA_RATIO, INLET_SPREAD_MAX,
+                                      STROKE_TOLERANCE, annulus_reference_reasons)
 from validation.report.model import Figure, Section, Table
 from validation.report.plots.stroke import hole_fields, ratio_along_stroke
 from validation.studies.annulus_cfd import mesh_study_gci
@@ -21,7 +22,8 @@ def frame(result: StrokeResult) -> pd.DataFrame:
         "dp_cfd_MPa": p.dp_cfd_Pa / 1e6, "dp_physical_MPa": p.dp_physical_Pa / 1e6,
         "dp_laminar_MPa": p.dp_laminar_Pa / 1e6, "ratio_physical": p.ratio_physical,
         "ratio_laminar": p.ratio_laminar, "area_ratio": p.area_ratio,
-        "converged": p.converged} for p in result.points])
+        "converged": p.converged, "dp_bore_MPa": p.dp_bore_Pa / 1e6, "ratio_bore": p.ratio_bore,
+        "inlet_spread": p.inlet_spread} for p in result.points])
 
 
 def section(ctx, outcomes) -> Section:
@@ -86,8 +88,10 @@ def annulus_paragraphs(r: StrokeResult, table: pd.DataFrame) -> tuple[str, ...]:
         f"ΔP_CFD / ΔP_gap law: {ratios}.",
         "The gap law is gating where its entrance and exit losses apply, a gap between chambers "
         f"much larger than it (gap/bore area <= {ANNULUS_GATING_AREA_RATIO:g}), and the run is "
-        "laminar or turbulent (not transitional) and settled" + _gated_sentence(rows) +
-        _wide_gap_sentence(rows)]
+        "a reference: settled, laminar or turbulent (not transitional) and, for SST, with an "
+        f"inflow uncertainty of at most {100 * INLET_SPREAD_MAX:g} % (the plug-inlet run of the "
+        "inlet study against the stored developed-profile run)" + _gated_sentence(r, rows) +
+        _wide_gap_sentence(rows), _bore_sentence(r, rows)]
     study = r.annulus_study
     if study is not None:
         for name, points in study.mesh_studies.items():
@@ -104,10 +108,34 @@ def annulus_paragraphs(r: StrokeResult, table: pd.DataFrame) -> tuple[str, ...]:
     return tuple(text)
 
 
-def _gated_sentence(rows: pd.DataFrame) -> str:
+def _reference_rows(r: StrokeResult, rows: pd.DataFrame) -> pd.Series:
+    """Which annulus rows' stored runs are references (``annulus_reference_reasons``)."""
+    good = {p.time_s for p in r.points if p.passage == "annulus"
+            and not annulus_reference_reasons(p)}
+    return rows["time_s"].isin(good)
+
+
+def _bore_sentence(r: StrokeResult, rows: pd.DataFrame) -> str:
+    """The gap law with the bore's area-ratio losses (shown) and the inflow uncertainty."""
+    ratios = ", ".join(f"{t * 1e3:.1f} ms {x:.3f}" for t, x in
+                       zip(rows["time_s"], rows["ratio_bore"]))
+    spread = rows[rows["inlet_spread"] == rows["inlet_spread"]]
+    spreads = ", ".join(f"{t * 1e3:.1f} ms {100 * x:.0f} %" for t, x in
+                        zip(spread["time_s"], spread["inlet_spread"]))
+    inside = rows[_reference_rows(r, rows) & ((rows["ratio_bore"] - 1).abs() <= STROKE_TOLERANCE)]
+    return ("Shown beside it: the same gap law with the minor losses of a square-edged orifice "
+            "of the gap's D_h and length in a pipe of the bore's area (Rennels & Hudson 2012, "
+            "eq. 13.13: the contraction, the jet's expansion from its vena contracta while "
+            "unattached, L/D_h < 1.4, Borda-Carnot's (1 - s)^2 once attached; "
+            "lumped.passages.annulus_bore_pressure_drop_Pa, not the model's law). ΔP_CFD / "
+            f"ΔP_bore law: {ratios}; within 10 % at a reference: {len(inside)} of {len(rows)}. "
+            "The inflow uncertainty of the SST runs (|ΔP_plug inlet / ΔP_developed - 1|): "
+            f"{spreads or 'not measured'}.")
+
+
+def _gated_sentence(r: StrokeResult, rows: pd.DataFrame) -> str:
     """How many instants the gap law is checked at, and their ratios."""
-    gated = rows[(rows["area_ratio"] <= ANNULUS_GATING_AREA_RATIO) & rows["converged"]
-                 & rows["source"].isin(("annulus_laminar", "annulus_sst"))]
+    gated = rows[(rows["area_ratio"] <= ANNULUS_GATING_AREA_RATIO) & _reference_rows(r, rows)]
     if gated.empty:
         return ": at no instant of this landing."
     return (f": {len(gated)} of {len(rows)} instants, ΔP_CFD / ΔP_gap law "
