@@ -235,6 +235,8 @@ def supports(plant: Plant) -> str:
         return "an oil inertance"
     if plant.bore_profile is not None:
         return "a spline taper (the engine's bore is the linear taper)"
+    if plant.annulus_bore_losses:
+        return "the annulus' bore-ratio minor losses ([passages] annulus_minor_losses)"
     return ""
 
 

@@ -29,7 +29,7 @@ from lumped.gas_spring import GasState, polytropic_state, real_state
 from lumped.passages import (annulus_conductance_kernel, annulus_inner_wall_force_kernel,
                              couette_flow_rate_kernel)
 from lumped.plant import Plant, bore_radius
-from lumped.split import (CalibratedGap, GapGeometry, gap_flow, gap_friction_drop,
+from lumped.split import (BoreGap, CalibratedGap, GapGeometry, gap_flow, gap_friction_drop,
                           hole_set_flow, inner_split, spool_group_split, valve_flow)
 
 
@@ -165,8 +165,12 @@ def physical_network(plant: Plant, x: float, v: float, xh: float, vh: float,
     r_o, r_i = bore_radius(plant, x), plant.guide_radius_m
     length = plant.annulus_l0_m + max(xh, 0.0)
     q_couette = couette_flow_rate_kernel(r_i, r_o, vh)
-    gap = (GapGeometry(r_i, r_o, length, vh) if plant.annulus_friction_correction is None
-           else CalibratedGap(r_i, r_o, length, vh, plant.annulus_friction_correction))
+    if plant.annulus_friction_correction is not None:
+        gap = CalibratedGap(r_i, r_o, length, vh, plant.annulus_friction_correction)
+    elif plant.annulus_bore_losses:
+        gap = BoreGap(r_i, r_o, length, vh)
+    else:
+        gap = GapGeometry(r_i, r_o, length, vh)
     state = (x, v, xh, vh)
     if plant.oil_chambers is None:
         flows = _orifice_split(plant, plant.area_m2 * v, gap, q_couette, state)

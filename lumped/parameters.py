@@ -21,6 +21,12 @@ PASSAGE_LAWS = ("laminar", "orifice")
 """``[passages] law``: the paper's Hagen-Poiseuille holes and laminar annulus, or every hole by
 the orifice law (lumped.passages.orifice_pressure_drop_Pa) and the annulus over all Reynolds
 numbers (lumped.passages.annulus_pressure_drop_Pa)."""
+ANNULUS_MINOR_LOSSES = ("large_chambers", "bore_area_ratio")
+"""``[passages] annulus_minor_losses`` (with law = "orifice"): the gap law's entrance and exit
+losses K_in + K_out = 1.5 of a gap between chambers much larger than it (Crane TP-410; the
+default), or the area-ratio losses of a square-edged orifice in a pipe of the bore's area
+(Rennels & Hudson 2012; lumped.passages.annulus_bore_pressure_drop_Pa): for chambers that span
+the taper's bore."""
 TAPER_PROFILES = ("linear", "spline")
 """``[annulus] taper_profile``: the paper's linear taper d_7 -> d_6 over taper_length_m, or a
 monotone cubic (PCHIP, lumped.taper) through the knots (taper_knot_stroke_m,
@@ -74,6 +80,7 @@ class Gas:
 class Passages:
     """How the holes and the annulus are modelled (PASSAGE_LAWS)."""
     law: str = optional("laminar", "choice", PASSAGE_LAWS)
+    annulus_minor_losses: str = optional("large_chambers", "choice", ANNULUS_MINOR_LOSSES)
 
 
 @dataclass(frozen=True)
@@ -383,6 +390,10 @@ def _check_options(b: BufferParameters, path: str) -> None:
     if not compressible and b.chambers is not None:
         raise ParameterError(f"{path}: [chambers] is given but [oil] bulk_modulus_Pa is not: "
                              "the chamber volumes act only with compressible oil")
+    if b.passages.annulus_minor_losses != "large_chambers" and b.passages.law != "orifice":
+        raise ParameterError(f"{path}: [passages] annulus_minor_losses = "
+                             f"{b.passages.annulus_minor_losses!r} needs [passages] law = "
+                             "'orifice' (the laminar annulus has no minor losses)")
     real = b.gas.model == "real"
     if real and b.gas.wall_temperature_K is None:
         raise ParameterError(f"{path}: [gas] model = 'real' needs [gas] wall_temperature_K")

@@ -846,7 +846,7 @@ RH_CONTRACTION_BETA2 = 0.215
 RH_CONTRACTION_BETA5 = 0.785
 RH_INLET_MIXING_COEFFICIENT = 0.0696
 RH_REATTACHED_LENGTH_OVER_DIAMETER = 1.4
-"""t/d0 from which the jet has reattached (C_th = 0); wall friction acts beyond it."""
+"""t/d0 from which the jet has reattached (C_th = 0); the source's friction acts beyond it."""
 
 
 def rennels_hudson_orifice_loss_kernel(upstream_area_ratio: float, downstream_area_ratio: float,
@@ -908,14 +908,11 @@ def annulus_bore_pressure_drop_parts_kernel(q: float, r_i: float, r_o: float, le
     """(dP, d(dP)/dQ, the friction part of dP) of :func:`annulus_bore_pressure_drop_Pa` (Pa,
     Pa s m^-3, Pa; unchecked)."""
     friction, friction_slope = annulus_friction_drop_kernel(q, r_i, r_o, length, rho, mu, u)
-    d_h = 2.0 * (r_o - r_i)
-    share = max(0.0, 1.0 - RH_REATTACHED_LENGTH_OVER_DIAMETER * d_h / length)
     s = annulus_bore_area_ratio(r_i, r_o)
     area = annulus_flow_area_m2(r_i, r_o)
-    minor = rennels_hudson_orifice_loss_kernel(s, s, length / d_h) * rho / (area * area)
-    friction *= share
-    return (friction + 0.5 * minor * q * abs(q), share * friction_slope + minor * abs(q),
-            friction)
+    minor = (rennels_hudson_orifice_loss_kernel(s, s, length / (2.0 * (r_o - r_i)))
+             * rho / (area * area))
+    return friction + 0.5 * minor * q * abs(q), friction_slope + minor * abs(q), friction
 
 
 def annulus_bore_pressure_drop_Pa(flow_rate_m3_s: float, inner_radius_m: float,
@@ -930,10 +927,14 @@ def annulus_bore_pressure_drop_Pa(flow_rate_m3_s: float, inner_radius_m: float,
     area (Rennels & Hudson 2012, eq. 13.13, :func:`rennels_hudson_orifice_loss_coefficient`, both
     area ratios s = (r_o^2 - r_i^2) / r_o^2): the contraction into the gap, the jet's expansion
     from its vena contracta while it has not reattached (L/D_h < 1.4) and Borda-Carnot's
-    (1 - s)^2 once it has. The wall friction (the same laminar-to-turbulent gap friction with
-    the Couette drag) acts over the reattached length max(0, L - 1.4 D_h), as in the source.
-    In the limit s -> 0 of a long gap the minor losses are 1.570 (the source's 0.183 + 0.387 +
-    1) against the default law's 1.5.
+    (1 - s)^2 once it has. The wall friction is the default law's (laminar to turbulent, with the
+    Couette drag) over the whole length, as Idelchik's Handbook of Hydraulic Resistance adds
+    lambda l / D_h to a thick orifice's coefficient: the source's own split (friction only
+    beyond 1.4 D_h) would leave a short gap without a viscous term at low Re, where the
+    turbulent coefficient does not hold anyway; it counts the friction of the first 1.4 D_h
+    twice, at most 1.4 f of the gap's head (about 0.05 in turbulent flow). dP(Q) is strictly
+    increasing with a continuous derivative, as the default law. In the limit s -> 0 of a long
+    gap the minor losses are 1.570 (the source's 0.183 + 0.387 + 1) against the default 1.5.
 
     Parameters and return as :func:`annulus_pressure_drop_Pa` (SI units; dP in Pa).
     """

@@ -106,6 +106,9 @@ class Plant:
     annulus_inertance_factor: float = 0.0
     orifice: OrificePassages | None = None
     annulus_friction_correction: object = None   # lumped.discharge.friction_correction
+    annulus_bore_losses: bool = False
+    """[passages] annulus_minor_losses = "bore_area_ratio": the annulus by
+    lumped.passages.annulus_bore_pressure_drop_Pa (the Python engine only)."""
     real_gas: RealGasCharge | None = None
     oil_chambers: OilChambers | None = None
     bore_profile: BoreProfile | None = None
@@ -269,6 +272,13 @@ def _physical_options(buffer: BufferParameters, calibration: Calibration) -> dic
         table = calibration.table("annulus")
         options["annulus_friction_correction"] = (None if table is None
                                                   else friction_correction(table))
+        if buffer.passages.annulus_minor_losses == "bore_area_ratio":
+            if table is not None:
+                raise ParameterError(
+                    f"{buffer.path}: a calibration's [discharge.annulus] table corrects the gap "
+                    "law of large chambers; [passages] annulus_minor_losses = "
+                    "'bore_area_ratio' takes none")
+            options["annulus_bore_losses"] = True
     gas = buffer.gas
     volume = buffer.cylinders.effective_area_m2 * gas.column_length_m
     if gas.model == "real":

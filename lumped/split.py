@@ -27,7 +27,8 @@ from typing import NamedTuple
 
 from lumped.discharge import corrected_gap_parts, corrected_hole_drop, corrected_hole_flow
 from lumped.errors import IntegrationError
-from lumped.passages import (annulus_friction_drop_kernel, annulus_pressure_drop_parts_kernel,
+from lumped.passages import (annulus_bore_pressure_drop_parts_kernel,
+                             annulus_friction_drop_kernel, annulus_pressure_drop_parts_kernel,
                              orifice_flow_rate_kernel, orifice_pressure_drop_kernel)
 
 SPLIT_TOLERANCE = 1e-13
@@ -53,6 +54,15 @@ class HoleSet:
 class GapGeometry(NamedTuple):
     """The annular gap at one state: radii and length in m, the inner wall's speed in m/s
     (positive along the flow; a named tuple: built at every evaluation)."""
+    inner_radius_m: float
+    outer_radius_m: float
+    length_m: float
+    wall_speed_m_s: float
+
+
+class BoreGap(NamedTuple):
+    """:class:`GapGeometry` of a gap between chambers spanning its bore: its drop by
+    :func:`lumped.passages.annulus_bore_pressure_drop_Pa` (area-ratio minor losses)."""
     inner_radius_m: float
     outer_radius_m: float
     length_m: float
@@ -97,13 +107,15 @@ def gap_drop(gap: GapGeometry, q: float, rho: float, mu: float) -> tuple[float, 
     if isinstance(gap, CalibratedGap):
         return corrected_gap_parts(q, gap.inner_radius_m, gap.outer_radius_m, gap.length_m,
                                    rho, mu, gap.wall_speed_m_s, gap.friction_correction)
+    if isinstance(gap, BoreGap):
+        return annulus_bore_pressure_drop_parts_kernel(q, *gap[:3], rho, mu, gap.wall_speed_m_s)
     return annulus_pressure_drop_parts_kernel(q, gap.inner_radius_m, gap.outer_radius_m,
                                               gap.length_m, rho, mu, gap.wall_speed_m_s)
 
 
 def gap_friction_drop(gap: GapGeometry, q: float, rho: float, mu: float) -> float:
     """The friction part of :func:`gap_drop` in Pa (the drop along the gap's walls)."""
-    if isinstance(gap, CalibratedGap):
+    if isinstance(gap, (CalibratedGap, BoreGap)):
         return gap_drop(gap, q, rho, mu)[2]
     return annulus_friction_drop_kernel(q, gap.inner_radius_m, gap.outer_radius_m,
                                         gap.length_m, rho, mu, gap.wall_speed_m_s)[0]
@@ -303,7 +315,8 @@ def gap_flow(gap: GapGeometry, dp: float, couette_m3_s: float, conductance_m3_s_
     Bracket: Churchill's friction is never below the laminar annulus' (conductance G, m^3/s/Pa)
     and the minor losses take the sign of q, so for dp > 0 the drop is >= dp at
     max(0, Q_U) + G dp and <= 0 at min(0, Q_U) (mirrored for dp < 0). Started from the laminar
-    annulus, G dp + Q_U. A calibration's friction multiplier F widens G to G / min F.
+    annulus, G dp + Q_U. A calibration's friction multiplier F widens G to G / min F (a
+    :class:`BoreGap` has the same friction, other minor losses of q's sign: the same bracket).
     """
     def residual(q):
         drop, slope, _ = gap_drop(gap, q, rho, mu)

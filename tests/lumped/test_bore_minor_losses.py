@@ -5,9 +5,13 @@ import math
 
 import pytest
 
+import lumped
+from lumped.compiled import supports as compiled_supports
+from lumped.datafile import DATA_DIR
 from lumped.errors import ParameterError
 from lumped.passages import (annulus_bore_pressure_drop_Pa, annulus_flow_area_m2,
                              annulus_pressure_drop_Pa, rennels_hudson_orifice_loss_coefficient)
+from lumped.plant import build_plant
 
 RHO, MU = 890.0, 0.031
 # The source's own values of K on the orifice's velocity head, published to four decimals
@@ -64,30 +68,22 @@ def test_no_area_change_leaves_only_the_inlet_mixing_term():
             0.0, abs=1e-15)
 
 
-def test_bore_law_of_a_long_thin_gap_is_the_default_law_within_its_minor_losses():
-    """A long narrow gap (s = 0.025, L/D_h = 180, laminar): the two laws differ only by the
-    minor losses (1.516 against 1.5 of the gap's head) and the 1.4 D_h of friction the source
-    leaves to its coefficient, together below 1 % of the drop."""
-    r_i, r_o, length, q = 0.0395, 0.04, 0.18, 2.084e-4
-    bore = annulus_bore_pressure_drop_Pa(q, r_i, r_o, length, RHO, MU)
-    default = annulus_pressure_drop_Pa(q, r_i, r_o, length, RHO, MU)
-    assert bore == pytest.approx(default, rel=1e-2)
-    assert bore != default
-
-
-def test_bore_law_of_a_wide_short_gap_is_the_orifice_coefficient():
-    """A wide short gap at turbulent Re: dP = K (s, L/D_h) rho V^2 / 2 plus the friction over the
-    reattached length (none for L/D_h < 1.4)."""
-    r_i, r_o, length, q = 0.0395, 0.0599, 0.05, 0.0132
-    s = (r_o**2 - r_i**2) / r_o**2
-    d_h = 2 * (r_o - r_i)
-    speed = q / annulus_flow_area_m2(r_i, r_o)
-    k = rennels_hudson_orifice_loss_coefficient(s, s, length / d_h)
-    assert length / d_h < 1.4
-    assert annulus_bore_pressure_drop_Pa(q, r_i, r_o, length, RHO, MU) == pytest.approx(
-        k * RHO * speed**2 / 2, rel=1e-12)
-    assert annulus_bore_pressure_drop_Pa(-q, r_i, r_o, length, RHO, MU) == pytest.approx(
-        -k * RHO * speed**2 / 2, rel=1e-12)
+def test_bore_law_is_the_default_law_with_the_orifice_coefficient_for_its_ends():
+    """Same friction (laminar to turbulent, with the Couette drag): the two laws differ by
+    (K(s, L/D_h) - 1.5) rho V |V| / 2 exactly, a long narrow laminar gap (s = 0.025) and a wide
+    short turbulent one (s = 0.56, L/D_h = 1.2) alike, either flow direction."""
+    for r_i, r_o, length, q, speed in ((0.0395, 0.04, 0.18, 2.084e-4, -0.155),
+                                       (0.0395, 0.0599, 0.05, 0.0132, 0.0)):
+        s = (r_o**2 - r_i**2) / r_o**2
+        k = rennels_hudson_orifice_loss_coefficient(s, s, length / (2 * (r_o - r_i)))
+        for flow in (q, -q):
+            v = flow / annulus_flow_area_m2(r_i, r_o)
+            bore = annulus_bore_pressure_drop_Pa(flow, r_i, r_o, length, RHO, MU, speed)
+            default = annulus_pressure_drop_Pa(flow, r_i, r_o, length, RHO, MU, speed)
+            assert bore - default == pytest.approx((k - 1.5) * RHO * v * abs(v) / 2,
+                                                   rel=1e-9)
+    assert rennels_hudson_orifice_loss_coefficient(0.0248, 0.0248, 180.0) == pytest.approx(
+        1.516, abs=1e-3)
 
 
 @pytest.mark.parametrize("args, name", [((0.0, 0.5, 1.0), "upstream_area_ratio"),
@@ -97,3 +93,58 @@ def test_bore_law_of_a_wide_short_gap_is_the_orifice_coefficient():
 def test_bad_input_names_the_parameter(args, name):
     with pytest.raises(ParameterError, match=name):
         rennels_hudson_orifice_loss_coefficient(*args)
+
+
+PHYSICAL = DATA_DIR / "buffer_physical.toml"
+BORE = {("passages", "annulus_minor_losses"): "bore_area_ratio"}
+
+
+@pytest.fixture(scope="module")
+def bore_landing():
+    buffer = lumped.load_buffer(PHYSICAL).with_values(BORE)
+    return buffer, lumped.simulate(buffer, v0=buffer.vehicle.landing_speed_m_s)
+
+
+def test_the_option_is_a_choice_of_the_physical_model_and_validated(tmp_path):
+    """[passages] annulus_minor_losses: absent is today's gap law (large chambers); a bad value
+    or the option with the laminar law gets one error naming the key and the file; the
+    compiled engine declines it (the Python engine integrates it)."""
+    default = lumped.load_buffer(PHYSICAL)
+    assert default.passages.annulus_minor_losses == "large_chambers"
+    assert not build_plant(default).annulus_bore_losses
+    assert build_plant(default.with_values(BORE)).annulus_bore_losses
+    assert "bore-ratio" in compiled_supports(build_plant(default.with_values(BORE)))
+    text = PHYSICAL.read_text()
+    bad = tmp_path / "bad.toml"
+    bad.write_text(text.replace('[passages]\n', '[passages]\nannulus_minor_losses = { value = '
+                                '"bore", source = "assumed", why = "test" }\n', 1))
+    with pytest.raises(ParameterError, match=r"bad.toml.*\[passages\] annulus_minor_losses "
+                                             r"must be one of 'large_chambers', 'bore_area_ratio'"):
+        lumped.load_buffer(bad)
+    with pytest.raises(ParameterError, match=r"annulus_minor_losses = 'bore_area_ratio' needs "
+                                             r"\[passages\] law = 'orifice'"):
+        lumped.load_buffer().with_values(BORE)
+
+
+@pytest.mark.parametrize("option", ["large_chambers", "bore_area_ratio"])
+def test_the_landings_annulus_drop_is_its_law_at_its_flow(option, bore_landing):
+    """At every saved instant of the 3 m/s landing with compressible oil the annulus carries the
+    flow at which its law gives the inner-to-upper drop (each option its own law), and the
+    landing conserves energy to 1e-6 of the landing energy, as the default."""
+    if option == "bore_area_ratio":
+        buffer, result = bore_landing
+        law = annulus_bore_pressure_drop_Pa
+    else:
+        buffer = lumped.load_buffer(PHYSICAL)
+        result = lumped.simulate(buffer, v0=buffer.vehicle.landing_speed_m_s)
+        law = annulus_pressure_drop_Pa
+    assert result.metrics.energy_residual <= 1e-6
+    h = result.history
+    h = h[h["time_s"] <= result.metrics.t_stroke_max_s].iloc[::25]
+    r_i = buffer.annulus.spool_guide_diameter_m / 2
+    for _, row in h.iterrows():
+        drop = row["p_inner_Pa"] - row["p_upper_Pa"]
+        ours = law(row["q_annulus_m3_s"], r_i, row["annulus_bore_diameter_m"] / 2,
+                   row["annulus_length_m"], buffer.oil.density_kg_m3, buffer.oil.viscosity_Pa_s,
+                   row["spool_velocity_m_s"])
+        assert ours == pytest.approx(drop, rel=1e-9, abs=1e-6), row["time_s"]

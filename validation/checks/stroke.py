@@ -74,7 +74,8 @@ def annulus_point_checks(point: StrokePoint) -> list[Check]:
     """The annulus law's check gates where the stored run is a reference
     (:func:`annulus_reference_reasons`) and the gap's area ratio is at most
     ANNULUS_GATING_AREA_RATIO (the law's premise); otherwise it is shown with the reasons. The
-    gap law with the bore's area-ratio losses (not the model's law) and the paper's exact
+    gap law with the bore's area-ratio losses (an option the physical file does not use) and
+    the paper's exact
     laminar annulus are shown only."""
     tag = f"annulus_t{1e3 * point.time_s:.3f}ms"
     spread = ("" if point.inlet_spread != point.inlet_spread else
@@ -91,7 +92,8 @@ def annulus_point_checks(point: StrokePoint) -> list[Check]:
                           "(1 - s)^2)")
     note = where + ("; non-gating: " + "; ".join(reasons) if reasons else "")
     bore_note = (where + "; the gap law with the bore's area-ratio minor losses (Rennels & "
-                 "Hudson 2012, eq. 13.13), not the model's law: shown" +
+                 "Hudson 2012, eq. 13.13; the physical model's option [passages] "
+                 "annulus_minor_losses = 'bore_area_ratio', not the physical file's): shown" +
                  ("; the reference: " + "; ".join(reference) if reference else ""))
     return [
         make_check(f"stroke_dp_physical_{tag}", "ΔP_CFD / ΔP_gap law, annulus",

@@ -127,7 +127,8 @@ def _bore_sentence(r: StrokeResult, rows: pd.DataFrame) -> str:
             "of the gap's D_h and length in a pipe of the bore's area (Rennels & Hudson 2012, "
             "eq. 13.13: the contraction, the jet's expansion from its vena contracta while "
             "unattached, L/D_h < 1.4, Borda-Carnot's (1 - s)^2 once attached; "
-            "lumped.passages.annulus_bore_pressure_drop_Pa, not the model's law). ΔP_CFD / "
+            "lumped.passages.annulus_bore_pressure_drop_Pa, the physical model's option [passages] "
+            "annulus_minor_losses = 'bore_area_ratio', not the physical file's). ΔP_CFD / "
             f"ΔP_bore law: {ratios}; within 10 % at a reference: {len(inside)} of {len(rows)}. "
             "The inflow uncertainty of the SST runs (|ΔP_plug inlet / ΔP_developed - 1|): "
             f"{spreads or 'not measured'}.")
