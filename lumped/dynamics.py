@@ -30,7 +30,8 @@ from enum import StrEnum
 
 from lumped.energy import kinetic_energy
 from lumped.network import NetworkState, network
-from lumped.plant import Plant, spool_group_inertance, spool_group_inertance_slopes
+from lumped.plant import (BoreRegion, Plant, spool_group_inertance,
+                          spool_group_inertance_slopes)
 from lumped.states import extra_rates
 
 
@@ -73,7 +74,7 @@ class Accelerations:
 
 def accelerations(plant: Plant, x: float, v: float, xh: float, vh: float,
                   mode: str = SpoolMode.SEATED, net: NetworkState | None = None,
-                  extra: tuple = ()) -> Accelerations:
+                  extra: tuple = (), region: BoreRegion | None = None) -> Accelerations:
     """Accelerations (m/s^2) of the inner cylinder and of the spool (relative), and the network.
 
     With an oil inertance the network's pressures are raised by their inertial parts: P2 by
@@ -82,11 +83,13 @@ def accelerations(plant: Plant, x: float, v: float, xh: float, vh: float,
     two R-I branches whose shares change with the state; p_I D = d/dt (1/2 I_n1 D^2)).
     Both act on the bodies, P2 on A_eff and Pn on A_s, so the accelerations solve a 2 x 2
     mass matrix (:func:`body_mass_matrix`) and the oil stores 1/2 m_a v^2 + 1/2 I_n1 D^2.
-    ``extra``: the physical model's states (:attr:`lumped.plant.Plant.extra_state_names`).
+    ``extra``: the physical model's states (:attr:`lumped.plant.Plant.extra_state_names`);
+    ``region``: the side of the bore profile's ends whose dI_n1/dx to take
+    (:func:`lumped.plant.bore_slope`; default: the side ``x`` lies on).
     """
     net = network(plant, x, v, xh, vh, extra) if net is None else net
     area, a_s = plant.area_m2, plant.spool_area_m2
-    inertia, slope_x, slope_xh = spool_group_inertance_slopes(plant, x, xh)
+    inertia, slope_x, slope_xh = spool_group_inertance_slopes(plant, x, xh, region)
     flow = area * v - a_s * vh
     half_rate = 0.5 * (slope_x * v + slope_xh * vh) * flow      # 1/2 (dI_n1/dt) D, Pa
     f_body = (plant.mass_body_kg + plant.mass_spool_kg) * plant.gravity_m_s2 \
@@ -113,25 +116,27 @@ def _with_inertia(plant: Plant, net: NetworkState, a: float, group_dp: float) ->
         + group_dp, p_inner_Pa=net.p_inner_Pa + group_dp)
 
 
-def rhs(plant: Plant, mode: str = SpoolMode.SEATED, evaluate=None):
-    """Right-hand side f(t, y) for scipy.integrate.solve_ivp, closed over ``plant`` and the
-    spool's contact ``mode`` (``evaluate``: a cached network, see :func:`cached_network`);
+def rhs(plant: Plant, mode: str = SpoolMode.SEATED, evaluate=None,
+        region: BoreRegion | None = None):
+    """Right-hand side f(t, y) for scipy.integrate.solve_ivp, closed over ``plant``, the
+    spool's contact ``mode`` and, optionally, the bore's ``region`` whose dI_n1/dx it takes
+    (:func:`accelerations`; ``evaluate``: a cached network, see :func:`cached_network`);
     the physical model's states follow the first five (:func:`lumped.states.extra_rates`)."""
     evaluate = evaluate or (lambda x, v, xh, vh, extra=(): network(plant, x, v, xh, vh, extra))
     if plant.extra_state_names:
-        return _physical_rhs(plant, mode, evaluate)
+        return _physical_rhs(plant, mode, evaluate, region)
 
     def f(t, y):
         x, v, xh, vh = float(y[0]), float(y[1]), float(y[2]), float(y[3])
         if not x < plant.column_m:
             return [v, 0.0, vh, 0.0, 0.0]  # keeps the solver from a complex power; event stops it
-        acc = accelerations(plant, x, v, xh, vh, mode, evaluate(x, v, xh, vh))
+        acc = accelerations(plant, x, v, xh, vh, mode, evaluate(x, v, xh, vh), region=region)
         return [v, acc.acceleration_m_s2, vh, acc.spool_acceleration_m_s2,
                 acc.network.dissipation_W]
     return f
 
 
-def _physical_rhs(plant: Plant, mode: str, evaluate):
+def _physical_rhs(plant: Plant, mode: str, evaluate, region: BoreRegion | None):
     count = len(plant.extra_state_names)
 
     def f(t, y):
@@ -139,7 +144,8 @@ def _physical_rhs(plant: Plant, mode: str, evaluate):
         if not x < plant.column_m:
             return [v, 0.0, vh, 0.0, 0.0] + [0.0] * count   # the end-of-stroke event stops it
         extra = tuple(float(value) for value in y[5:])
-        acc = accelerations(plant, x, v, xh, vh, mode, evaluate(x, v, xh, vh, extra), extra)
+        acc = accelerations(plant, x, v, xh, vh, mode, evaluate(x, v, xh, vh, extra), extra,
+                            region)
         return [v, acc.acceleration_m_s2, vh, acc.spool_acceleration_m_s2,
                 acc.network.dissipation_W] + extra_rates(plant, x, v, xh, vh, acc.network)
     return f

@@ -10,7 +10,7 @@ from scipy.optimize import minimize_scalar
 
 from lumped.dynamics import accelerations, overload, resistant_force_N
 from lumped.history import build_history, state_columns
-from lumped.plant import Plant
+from lumped.plant import BoreRegion, Plant
 
 PEAK_COLUMNS = ("force_N", "overload_g", "spool_travel_m", "spool_velocity_m_s")
 """History columns whose largest value (of |spool_velocity_m_s|) is located between the
@@ -108,23 +108,28 @@ EVENT_SAMPLES = ("max_stroke", "valve_opens")
 @dataclass(frozen=True)
 class Segment:
     """One contact mode's part of an adaptive solution: its rows in the concatenated samples
-    (``first`` to ``last`` inclusive) and ``dense(t0, y0, t1)``, the same integration re-run
-    over [t0, t1] with its dense output (cheaper than keeping the dense output of all steps)."""
+    (``first`` to ``last`` inclusive), ``dense(t0, y0, t1)``, the same integration re-run
+    over [t0, t1] with its dense output (cheaper than keeping the dense output of all steps),
+    and the bore's region its right-hand side held (lumped.plant.BoreRegion; None: the side
+    each state lies on)."""
     first: int
     last: int
     mode: str
     dense: object = field(repr=False)
+    region: BoreRegion | None = None
 
 
-def _peak_value(plant: Plant, column: str, state: np.ndarray, mode: str) -> float:
-    """The value of a PEAK_COLUMNS column at one state (|v_h| for the spool's speed)."""
+def _peak_value(plant: Plant, column: str, state: np.ndarray, mode: str,
+                region: BoreRegion | None = None) -> float:
+    """The value of a PEAK_COLUMNS column at one state (|v_h| for the spool's speed; ``region``:
+    the segment's, :class:`Segment`)."""
     if column == "spool_travel_m":
         return float(state[2])
     if column == "spool_velocity_m_s":
         return abs(float(state[3]))
     acc = accelerations(plant, float(state[0]), float(state[1]), float(state[2]),
                         float(state[3]), mode,
-                        extra=tuple(float(value) for value in state[5:]))
+                        extra=tuple(float(value) for value in state[5:]), region=region)
     if column == "force_N":
         return float(resistant_force_N(plant, acc.network.p_lower_Pa))
     return float(overload(plant, acc.acceleration_m_s2))
@@ -156,7 +161,7 @@ def refine_peak(plant: Plant, segment: Segment, t: np.ndarray, states: np.ndarra
         return None
     dense = segment.dense(float(t[lo]), states[lo], float(t[hi]))
     result = minimize_scalar(
-        lambda tau: -_peak_value(plant, column, dense(tau), segment.mode),
+        lambda tau: -_peak_value(plant, column, dense(tau), segment.mode, segment.region),
         bounds=(float(t[lo]), float(t[hi])), method="bounded",
         options={"xatol": PEAK_TIME_TOL_S})
     return LocatedPeak(float(result.x), np.asarray(dense(result.x), dtype=float),

@@ -24,7 +24,8 @@ from lumped.metrics import LandingMetrics, compute_metrics, is_settled
 from lumped.network import cached_network
 from lumped.parameters import BufferParameters
 from lumped.plant import (CHAMBER_INNER, CHAMBER_LOWER, GAS_TEMPERATURE, GAS_VOLUME,
-                          HEAT_TO_WALL, Plant, build_plant)
+                          HEAT_TO_WALL, BoreRegion, Plant, bore_ends_m, bore_region,
+                          build_plant, has_inertance_slope_jumps)
 
 ADAPTIVE_METHODS = ("LSODA", "Radau", "BDF", "RK45", "DOP853")
 DEFAULT_RTOL = 1e-6
@@ -172,11 +173,11 @@ def check_inputs(v0, t_end, method, rtol):
         raise ParameterError(f"method must be one of {', '.join(METHODS)}, got {method!r}")
 
 
-def _contact_reaction(plant, y, mode, evaluate=None):
+def _contact_reaction(plant, y, mode, evaluate=None, region=None):
     x, v, xh, vh = float(y[0]), float(y[1]), float(y[2]), float(y[3])
     extra = tuple(float(value) for value in y[5:])
     net = evaluate(x, v, xh, vh, extra) if evaluate else None
-    return accelerations(plant, x, v, xh, vh, mode, net, extra).stop_reaction_N
+    return accelerations(plant, x, v, xh, vh, mode, net, extra, region).stop_reaction_N
 
 
 def _recorded_events(plant: Plant, evaluate, mode: str):
@@ -244,8 +245,9 @@ at zero, where round-off would find a crossing at the segment's very start and t
 switch modes for ever without time advancing; next_mode puts the spool back on the stop."""
 
 
-def _mode_events(plant: Plant, mode: str, evaluate):
-    """Terminal events that end the current contact mode: {name: function}."""
+def _mode_events(plant: Plant, mode: str, evaluate, region: BoreRegion | None = None):
+    """Terminal events that end the current contact mode: {name: function} (``region``: the
+    segment's, :func:`_bore_events`)."""
     if mode == SpoolMode.FREE:
         def seat(t, y):
             return y[2] + CONTACT_MARGIN_M
@@ -257,41 +259,98 @@ def _mode_events(plant: Plant, mode: str, evaluate):
         return {"spool_seats": seat, "spool_hits_top": top}
 
     def lift(t, y):
-        return _contact_reaction(plant, y, mode, evaluate)
+        return _contact_reaction(plant, y, mode, evaluate, region)
     lift.terminal, lift.direction = True, -1.0
     return {"spool_leaves_seat" if mode == SpoolMode.SEATED else "spool_leaves_top": lift}
 
 
-def next_mode(plant: Plant, y: np.ndarray, event: str) -> tuple[str, np.ndarray]:
-    """Mode after ``event`` and the state after the impact (if any)."""
+def next_mode(plant: Plant, y: np.ndarray, event: str, region: BoreRegion | None = None
+              ) -> tuple[str, np.ndarray]:
+    """Mode after ``event`` and the state after the impact (if any); ``region``: the bore's
+    region the next segment holds (:func:`_bore_events`)."""
     y = y.copy()
     if event in ("spool_seats", "spool_hits_top"):
         y[2] = 0.0 if event == "spool_seats" else plant.spool_travel_m
         y[1], loss = impact(plant, y[0], y[1], y[2], y[3])
         y[3], y[4] = 0.0, y[4] + loss
         mode = SpoolMode.SEATED if event == "spool_seats" else SpoolMode.AT_TOP
-        return (mode, y) if _contact_reaction(plant, y, mode) > 0.0 else (SpoolMode.FREE, y)
+        return (mode, y) if _contact_reaction(plant, y, mode, region=region) > 0.0 \
+            else (SpoolMode.FREE, y)
     return SpoolMode.FREE, y
 
 
-def initial_mode(plant: Plant, y0: np.ndarray) -> str:
+def initial_mode(plant: Plant, y0: np.ndarray, region: BoreRegion | None = None) -> str:
     """Free when the oil's start lifts the spool (v_h > 0) or its seat does not hold it."""
     if y0[3] > 0.0:
         return SpoolMode.FREE
-    return SpoolMode.SEATED if _contact_reaction(plant, y0, SpoolMode.SEATED) > 0 \
-        else SpoolMode.FREE
+    return SpoolMode.SEATED if _contact_reaction(plant, y0, SpoolMode.SEATED,
+                                                 region=region) > 0 else SpoolMode.FREE
+
+
+BORE_CROSSINGS = {"enters_taper": BoreRegion.TAPER, "leaves_taper_back": BoreRegion.BEFORE,
+                  "leaves_taper": BoreRegion.BEYOND, "returns_to_taper": BoreRegion.TAPER}
+"""The terminal events at the ends of the bore's profile (:func:`_bore_events`) and the region
+each one starts."""
+
+
+def initial_region(plant: Plant, y0: np.ndarray) -> BoreRegion | None:
+    """The bore's region of the first segment (entered by the motion at touchdown); None when
+    the right-hand side has no jump at the profile's ends (no segment needs one)."""
+    if not has_inertance_slope_jumps(plant):
+        return None
+    return bore_region(plant, float(y0[0]), float(y0[1]))
+
+
+def _bore_events(plant: Plant, region: BoreRegion | None) -> dict:
+    """Terminal events where the stroke leaves ``region`` through an end of the bore's profile.
+
+    There the bore's slope jumps (the taper meets the constant bore), and with it dI_n1/dx of
+    the Pn -> P1 group's inertance, its inertial pressure 1/2 (dI_n1/dt) D and both bodies'
+    accelerations: the right-hand side is discontinuous across x = end. An integrator that
+    steps over the jump sees it as an enormous Lipschitz constant (LSODA, in its Adams mode,
+    then holds its step at the stability limit of that estimate, ~5e-9 s, for the rest of the
+    landing: docs/model.md, "Oil inertia (optional)"). Each segment therefore holds one region
+    and its right-hand side the slope of that region, continued a round-off past the end
+    (lumped.plant.bore_slope); the crossing is an event and the next segment takes the other
+    side's law (a switched system crossed transversally: Hairer, Norsett & Wanner, Solving
+    Ordinary Differential Equations I, sec. II.6; Gear & Osterby 1984). The event watches the
+    direction that leaves the region only, so a segment that starts on the end it has just
+    crossed does not find it again unless the motion turns back there."""
+    if region is None:
+        return {}
+    start, end = bore_ends_m(plant)
+
+    def crossing(at_m: float, direction: float):
+        def event(t, y):
+            return y[0] - at_m
+        event.terminal, event.direction = True, direction
+        return event
+    if region == BoreRegion.BEFORE:
+        return {"enters_taper": crossing(start, 1.0)}
+    if region == BoreRegion.BEYOND:
+        return {"returns_to_taper": crossing(end, -1.0)}
+    return {"leaves_taper_back": crossing(start, -1.0), "leaves_taper": crossing(end, 1.0)}
+
+
+def mode_after_crossing(plant: Plant, y: np.ndarray, mode: str, region: BoreRegion) -> str:
+    """The contact mode once the stroke has crossed into ``region``: a stop whose reaction the
+    other side's inertial pressure takes away lets the spool go."""
+    if mode == SpoolMode.FREE or _contact_reaction(plant, y, mode, region=region) > 0.0:
+        return mode
+    return SpoolMode.FREE
 
 
 def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
     evaluate = cached_network(plant)
     t_parts, y_parts, mode_parts, found, segments = [], [], [], {}, []
-    t0, y, mode = 0.0, np.asarray(y0, dtype=float), initial_mode(plant, y0)
+    y, region = np.asarray(y0, dtype=float), initial_region(plant, y0)
+    t0, mode = 0.0, initial_mode(plant, y0, region)
     for _ in range(MAX_SEGMENTS):
-        ending = _mode_events(plant, mode, evaluate)
+        ending = _mode_events(plant, mode, evaluate, region) | _bore_events(plant, region)
         watched = _recorded_events(plant, evaluate, mode) | ending
         if plant.is_physical:
             watched = {name: consistent_event(event) for name, event in watched.items()}
-        fun = rhs(plant, mode, evaluate)
+        fun = rhs(plant, mode, evaluate, region)
         sol = solve_ivp(fun, (t0, t_end), y, method=method, rtol=rtol,
                         atol=rtol * atol_scale(plant), max_step=max_step,
                         events=list(watched.values()))
@@ -305,7 +364,7 @@ def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
             event for name in EVENT_SAMPLES for event in met.get(name, [])])
         first = sum(len(part) for part in t_parts)
         segments.append(Segment(first, first + len(sol_t) - 1, mode, functools.partial(
-            _dense_between, fun, method, rtol, rtol * atol_scale(plant), max_step)))
+            _dense_between, fun, method, rtol, rtol * atol_scale(plant), max_step), region))
         t_parts.append(sol_t)
         y_parts.append(sol_y)
         mode_parts.append([mode] * len(sol_t))
@@ -316,7 +375,11 @@ def _integrate_adaptive(plant, y0, t_end, method, rtol, max_step):
             break
         hit = next(name for name in ending if met[name])
         t0 = met[hit][-1].time_s
-        mode, y = next_mode(plant, met[hit][-1].state, hit)
+        if hit in BORE_CROSSINGS:
+            region, y = BORE_CROSSINGS[hit], met[hit][-1].state
+            mode = mode_after_crossing(plant, y, mode, region)
+        else:
+            mode, y = next_mode(plant, met[hit][-1].state, hit, region)
     else:
         raise IntegrationError(f"spool contact chatters: more than {MAX_SEGMENTS} contact "
                                f"changes before t = {t0:.6g} s")

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import StrEnum
 
 from lumped.calibration import Calibration, require_whole_inertance_group
 from lumped.chambers import OilChambers
@@ -397,30 +398,75 @@ def spool_group_inertance(plant: Plant, x: float, xh: float) -> float:
     return _group_inertance(plant, bore_radius(plant, x), plant.annulus_l0_m + max(xh, 0.0))
 
 
-def bore_slope(plant: Plant, x: float) -> float:
+class BoreRegion(StrEnum):
+    """Where the stroke lies against the bore's profile: before it, along it (the bore's slope
+    is the taper's) or beyond it (a constant bore). At the profile's ends the slope jumps, and
+    with it the Pn -> P1 group's dI_n1/dx (:func:`spool_group_inertance_slopes`)."""
+    BEFORE = "before_taper"
+    TAPER = "taper"
+    BEYOND = "beyond_taper"
+
+
+def bore_ends_m(plant: Plant) -> tuple[float, float]:
+    """The strokes where the bore's profile starts and ends (m): 0 and taper_m, or the spline's
+    first and last knots."""
+    if plant.bore_profile is not None:
+        return plant.bore_profile.breakpoints_m[0], plant.bore_profile.breakpoints_m[-1]
+    return 0.0, plant.taper_m
+
+
+def bore_region(plant: Plant, x: float, v: float = 0.0) -> BoreRegion:
+    """The region of stroke ``x`` (m), [start, end) the taper's as :func:`bore_slope` has it; on
+    an end, the region that the motion at ``v`` (m/s) enters."""
+    start, end = bore_ends_m(plant)
+    if x == start and v < 0.0 or x == end and v > 0.0:
+        return BoreRegion.BEFORE if x == start else BoreRegion.BEYOND
+    if x < start:
+        return BoreRegion.BEFORE
+    return BoreRegion.TAPER if x < end else BoreRegion.BEYOND
+
+
+def bore_slope(plant: Plant, x: float, region: BoreRegion | None = None) -> float:
     """dr_o/dx of :func:`bore_radius` (dimensionless): the taper's inside [0, taper_m), 0 beyond
     (the right-hand derivative at the ends, the direction the compression stroke goes); the
-    spline's derivative inside its knots, 0 outside."""
+    spline's derivative inside its knots, 0 outside.
+
+    ``region`` (optional) fixes the side of the profile's ends: the slope of that region,
+    continued a round-off past its ends (:class:`BoreRegion`; an integration segment holds
+    one region, so that its right-hand side has no jump, lumped.integration)."""
+    if region is None:
+        region = bore_region(plant, x)
+    if region != BoreRegion.TAPER:
+        return 0.0
     if plant.bore_profile is not None:
-        return plant.bore_profile.slope(x)
-    if 0.0 <= x < plant.taper_m:
-        return (plant.bore_small_m - plant.bore_large_m) / plant.taper_m
-    return 0.0
+        return plant.bore_profile.continued_slope(x)
+    return (plant.bore_small_m - plant.bore_large_m) / plant.taper_m
 
 
-def spool_group_inertance_slopes(plant: Plant, x: float, xh: float) -> tuple[float, float, float]:
+def has_inertance_slope_jumps(plant: Plant) -> bool:
+    """Whether dI_n1/dx of the Pn -> P1 group jumps at an end of the bore's profile (the group's
+    inertance on and the taper's slope there not zero)."""
+    if plant.annulus_inertance_factor == 0.0:
+        return False
+    return any(bore_slope(plant, end, BoreRegion.TAPER) != 0.0 for end in bore_ends_m(plant))
+
+
+def spool_group_inertance_slopes(plant: Plant, x: float, xh: float,
+                                 region: BoreRegion | None = None
+                                 ) -> tuple[float, float, float]:
     """(I_n1, dI_n1/dx, dI_n1/dx_h) at (x, x_h): Pa s^2 m^-3 and Pa s^2 m^-4; zeros when off.
 
     I_n1 is smooth in the bore radius and the annulus length; the kinks are those of the
-    taper's ends and of the seat, taken analytically (:func:`bore_slope`; dL/dx_h = 1 from the
-    seat up), so central differences of step INERTANCE_SLOPE_STEP_M never straddle them.
+    taper's ends and of the seat, taken analytically (:func:`bore_slope`, in ``region`` when
+    given; dL/dx_h = 1 from the seat up), so central differences of step
+    INERTANCE_SLOPE_STEP_M never straddle them.
     """
     if plant.annulus_inertance_factor == 0.0:
         return 0.0, 0.0, 0.0
     h = INERTANCE_SLOPE_STEP_M
     bore, length = bore_radius(plant, x), plant.annulus_l0_m + max(xh, 0.0)
     inertance = _group_inertance(plant, bore, length)
-    slope = bore_slope(plant, x)
+    slope = bore_slope(plant, x, region)
     d_x = 0.0 if slope == 0.0 else slope * (_group_inertance(plant, bore + h, length)
                                             - _group_inertance(plant, bore - h, length)) / (2 * h)
     d_xh = (_group_inertance(plant, bore, length + h)

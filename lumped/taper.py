@@ -58,6 +58,17 @@ class BoreProfile:
         k = self._piece(x)
         if k is None:
             return 0.0
+        return self._piece_slope(k, x)
+
+    def continued_slope(self, x: float) -> float:
+        """dr_o/dx at ``x`` (dimensionless) of the knots' cubics continued past their ends: the
+        first piece's before the first knot, the last piece's beyond the last (the slope on
+        the profile's side of an end, for a state a round-off past it)."""
+        k = min(max(bisect.bisect_right(self.breakpoints_m, x) - 1, 0),
+                len(self.coefficients) - 1)
+        return self._piece_slope(k, x)
+
+    def _piece_slope(self, k: int, x: float) -> float:
         c3, c2, c1, _ = self.coefficients[k]
         s = x - self.breakpoints_m[k]
         return (3.0 * c3 * s + 2.0 * c2) * s + c1
