@@ -8,22 +8,21 @@ import signal
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, Phase, given, settings
-from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
+from scipy.stats import qmc
 
 import lumped
 from lumped.calibration import Calibration, load_calibration
 from lumped.dynamics import SpoolMode, accelerations, impact, touchdown
 from lumped.energy import gas_energy, mechanical_energy
 from lumped.network import network
-from lumped.plant import build_plant, spool_group_inertance
+from lumped.plant import BoreRegion, build_plant, spool_group_inertance
 from lumped.passages import (annulus_conductance_kernel, annulus_flow_area_m2,
                              hagen_poiseuille_kernel, slow_change_inertance, tube_inertance)
 
 BOTH = (("inner_holes", 1.2), ("flow_hole", 1.2), ("spool_holes", 4 / 3), ("annulus", 1.2))
 SPOOL_ONLY = (("spool_holes", 4 / 3), ("annulus", 1.2))
-LANDING_LIMIT_S = 30.0   # a landing takes well under 1 s; some never finish (see below)
+LANDING_LIMIT_S = 30.0   # a landing takes well under 1 s; a guard against a hang
 
 
 @contextlib.contextmanager
@@ -252,16 +251,45 @@ def landing_with_both_groups(buffer, v0, mass, c_spool, c_annulus, limit_s=LANDI
                                calibration=Calibration(inertance_factors=factors))
 
 
-# no shrinking: a landing that does not finish costs LANDING_LIMIT_S per attempt. Derandomized
-# (the same 15 draws every run): about 1 % of this range hits the known stall below, which
-# would otherwise fail one CI run in seven at random instead of pointing at the defect.
-@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow],
-          phases=(Phase.explicit, Phase.reuse, Phase.generate), derandomize=True)
-@given(v0=st.floats(1.0, 6.0), mass=st.floats(15000.0, 35000.0),
-       c_spool=st.floats(1.0, 2.0), c_annulus=st.floats(1.0, 2.0))
-@pytest.mark.xfail(raises=TimeoutError, strict=False,
-                   reason="open: some draws still stall (test_a_stalling_draw_with_both_groups "
-                          "below); a NaN or a lost energy still fails this test")
+SWEEP_LOW, SWEEP_HIGH = (1.0, 15000.0, 1.0, 1.0), (6.0, 35000.0, 2.0, 2.0)
+"""The sweep's range of (v0 m/s, mass kg, spool holes' c, annulus' c)."""
+STALLED_DRAWS = {
+    # each crossed the taper's end with the spool free and LSODA then held a ~5e-9 s step
+    # (test_a_landing_across_the_taper_end_with_a_free_spool_finishes); the second (a spool
+    # that left its seat at x ~ 0.19 m) crept near x = 0.2032 m, 500,000 right-hand sides in
+    # 20 s, and finished after CONTACT_MARGIN_M changed its path, which left the cause
+    "fresh-clone-ci": (4.616407332404554, 20104.063329870216, 1.5329596550843347, 1.25),
+    "late-free-spool": (3.879229813940283, 21424.916186902505, 1.630947861271347,
+                        1.0587851162064914),
+    "lhs-a": (4.112649856116784, 23647.777997204917, 1.9976048324230091, 1.412294294733479),
+    "lhs-b": (2.6523806193104935, 27997.62542063553, 1.9849514418251593, 1.8683650256934858),
+}
+"""Draws that did not finish before the bore's ends became segment boundaries: the first from
+CI (Hypothesis drew c = 1.25 from lumped.gas_table's constants), the second from sampling the
+range, the last two the 2 of 200 Latin-hypercube draws (scipy.stats.qmc, seed 1) that ran past
+10 s each (all 200 now finish, the slowest in 0.2 s: benchmarks/print_taper_end_figures.py)."""
+
+
+def sweep_draws():
+    """The property test's landings: the range's two extreme-energy corners and its two
+    opposite ones, 12 Latin-hypercube draws (scipy.stats.qmc, a fixed seed) and the
+    STALLED_DRAWS; the same whichever modules are loaded (pytest ids name each)."""
+    low, high = SWEEP_LOW, SWEEP_HIGH
+    corners = {"slow-light-low-c": low, "fast-light-high-c": (high[0], low[1], high[2], high[3]),
+               "fast-heavy": (high[0], high[1], low[2], high[3]),
+               "slow-heavy": (low[0], high[1], high[2], low[3])}
+    sample = qmc.scale(qmc.LatinHypercube(d=4, seed=20261222).random(12), low, high)
+    draws = corners | {f"lhs-{k}": tuple(float(value) for value in row)
+                       for k, row in enumerate(sample)} | STALLED_DRAWS
+    return [pytest.param(*draw, id=name) for name, draw in draws.items()]
+
+
+# Explicit draws, not Hypothesis' generation: Hypothesis (6.177) also draws the literal
+# constants of every loaded local module (hypothesis.internal.conjecture.providers'
+# _get_local_constants, with no setting to turn it off), so its draws changed with the modules
+# a run had imported (1.25 of lumped/gas_table.py became a draw once the gas table's tests ran
+# first); derandomize fixes the random stream but not that pool.
+@pytest.mark.parametrize("v0, mass, c_spool, c_annulus", sweep_draws())
 def test_landings_with_both_groups_never_give_nan_and_keep_their_energy(buffer, v0, mass,
                                                                         c_spool, c_annulus):
     """Over the sweep's range and plausible factors: finite histories, energy kept, or a
@@ -272,28 +300,61 @@ def test_landings_with_both_groups_never_give_nan_and_keep_their_energy(buffer, 
     assert result.metrics.energy_residual < 1e-4
 
 
-@pytest.mark.slow
-def test_a_late_free_spool_landing_with_both_groups_finishes(buffer):
-    """One of the draws of the property test above that never finished (found by sampling its
-    range; about 1 % of its draws): after the spool left its seat late in the stroke (x ~ 0.19
-    m) LSODA stalled near x = 0.2032 m with the spool free, 500,000 right-hand-side calls in
-    20 s without passing t = 0.0993 s. It was a strict xfail; since the free spool's stop
-    events lie lumped.integration.CONTACT_MARGIN_M past the stop (a free segment no longer
-    starts on its stop's event at zero) it finishes like the others, here within 10 s, with
-    energy kept."""
-    result = landing_with_both_groups(buffer, 3.879229813940283, 21424.916186902505,
-                                      1.630947861271347, 1.0587851162064914, limit_s=10.0)
+def test_the_law_of_a_segment_is_continuous_across_the_taper_end(buffer):
+    """At the taper's end the bore's slope jumps to 0, and with it dI_n1/dx: the inertial
+    pressure's 1/2 (dI_n1/dt) D drops by 1/2 I' v D (I' the taper side's slope of the test's own
+    branch_inertance, one-sided differences), and the free spool's accelerations jump by the
+    mass matrix's response to that force pair (-A_eff on the body, +A_s on the spool). Each
+    region's law (one integration segment's) is continuous there and is the stroke's own law on
+    its side."""
+    plant = build_plant(buffer, calibration=Calibration(inertance_factors=BOTH))
+    end = buffer.annulus.taper_length_m
+    xh, v, vh = 0.0063, 1.118, 1.209
+    def acc(x, region=None):  # noqa: E306
+        a = accelerations(plant, x, v, xh, vh, SpoolMode.FREE, region=region)
+        return np.array([a.acceleration_m_s2, a.spool_acceleration_m_s2])
+    before, after = acc(end - 1e-12), acc(end)
+    h = 1e-6
+    slope = (branch_inertance(buffer, end, xh) - branch_inertance(buffer, end - h, xh)) / h
+    area, a_s = plant.area_m2, plant.spool_area_m2
+    half_jump = 0.5 * slope * v * (area * v - a_s * vh)
+    i = branch_inertance(buffer, end, xh)
+    m_h = plant.mass_spool_kg
+    matrix = np.array([[plant.mass_body_kg + m_h + plant.added_mass_kg + i * area**2,
+                        -m_h - i * area * a_s], [-m_h - i * area * a_s, m_h + i * a_s**2]])
+    expected = np.linalg.solve(matrix, np.array([area, -a_s]) * half_jump)
+    assert abs(expected[1]) > 10.0       # m/s^2: the spool's jump is not small
+    np.testing.assert_allclose(after - before, expected, rtol=1e-3)
+    for region, x_on_its_side in ((BoreRegion.TAPER, end - 1e-12), (BoreRegion.BEYOND, end)):
+        # within the round-off of I_n1's central differences (~1e-5 of x_h'' here), not the jump
+        np.testing.assert_allclose(acc(end - 1e-12, region), acc(end + 1e-12, region),
+                                   rtol=1e-4)
+        np.testing.assert_array_equal(acc(x_on_its_side, region), acc(x_on_its_side))
+
+
+def test_a_landing_across_the_taper_end_with_a_free_spool_finishes(buffer):
+    """The draw that CI found on a fresh clone (v0 4.616 m/s, 20.1 t, spool holes' c 1.533,
+    annulus' c 1.25) never finished. Its spool is free (it left the seat at 64.25 ms) when the
+    stroke crosses the taper's end at 75.68 ms, where the bore's slope, dI_n1/dx and with it the
+    inertial pressure's 1/2 (dI_n1/dt) D jump: x_h'' from -26.5 to -104.9 m/s^2. LSODA, in its
+    Adams mode, stepped onto the jump, cut its step to 4.66e-9 s at order 1 and kept it there,
+    two right-hand sides a step (0.1 mm of stroke in 40 s). The jump drops the step; the
+    round-off of I_n1's central differences (3.5e-7 of dI/dr_o at the 0.5 mm gap) holds it: at
+    that step the corrector's corrections are that noise, and the Adams step's stability limit,
+    set by a Lipschitz estimate from the corrector's convergence, cannot grow (with a step of
+    1e-7 m the old code finishes these draws too: benchmarks/print_taper_end_figures.py). The
+    bore's ends are now segment boundaries (lumped.integration._bore_events), each segment
+    with one side's law. The landing finishes, keeps its energy, crosses the end with the spool
+    free, and its maximum stroke is Radau's (an independent implicit Runge-Kutta method, rtol
+    1e-7) to 3e-6 (LSODA runs at rtol 1e-6)."""
+    draw = STALLED_DRAWS["fresh-clone-ci"]
+    result = landing_with_both_groups(buffer, *draw)
     assert result.metrics.energy_residual < 1e-4
-
-
-@pytest.mark.slow
-@pytest.mark.xfail(raises=TimeoutError, strict=True,
-                   reason="open defect: this landing does not finish (LSODA with both "
-                          "inertance groups; the contact margin of 510dbb4 did not cure it)")
-def test_a_stalling_draw_with_both_groups(buffer):
-    """A draw of the property test above that does not finish (found by CI on a fresh clone:
-    Hypothesis took c = 1.25 from the constants of the loaded modules): v0 4.616 m/s, 20.1 t,
-    spool holes' factor 1.533, annulus' 1.25. Strict: it fails the suite once the landing
-    finishes, so that the xfail above can go."""
-    landing_with_both_groups(buffer, 4.616407332404554, 20104.063329870216,
-                             1.5329596550843347, 1.25)
+    crossing = result.events["leaves_taper"]
+    assert crossing.stroke_m == pytest.approx(buffer.annulus.taper_length_m, abs=1e-12)
+    assert crossing.spool_travel_m > 1e-3 and crossing.time_s < result.events["max_stroke"].time_s
+    factors = BOTH[:2] + (("spool_holes", draw[2]), ("annulus", draw[3]))
+    reference = lumped.simulate(buffer, v0=draw[0], mass=draw[1], method="Radau", rtol=1e-7,
+                                t_end=0.2, calibration=Calibration(inertance_factors=factors))
+    assert result.events["max_stroke"].stroke_m == pytest.approx(
+        reference.events["max_stroke"].stroke_m, rel=3e-6)
