@@ -4,6 +4,7 @@ the property test's range (tests/lumped/test_spool_inertance.py) finish with the
 segment boundaries, without them, and without them at another central-difference step.
 
 Run: .venv/bin/python benchmarks/print_taper_end_figures.py [--draws N] [--limit-s S]
+[--stall-s S]
 """
 from __future__ import annotations
 
@@ -13,13 +14,14 @@ import statistics
 import time
 
 import numpy as np
+from scipy.integrate import LSODA
 from scipy.stats import qmc
 
 import lumped
 import lumped.integration
 import lumped.plant
 from lumped.calibration import Calibration
-from lumped.dynamics import SpoolMode, accelerations
+from lumped.dynamics import SpoolMode, accelerations, rhs
 from lumped.plant import BoreRegion, bore_radius, build_plant, spool_group_branches
 
 STALLED = (4.616407332404554, 20104.063329870216, 1.5329596550843347, 1.25)
@@ -47,6 +49,31 @@ def print_jump(buffer) -> None:
     for region, acc in sides.items():
         print(f"  {region}: x'' = {acc.acceleration_m_s2:.2f} m/s^2, "
               f"x_h'' = {acc.spool_acceleration_m_s2:.2f} m/s^2")
+
+
+def print_stall(buffer, seconds: float) -> None:
+    """LSODA's steps without the segment boundary (the stroke's own side of the end), from the
+    stalled draw's lift-off towards simulate's t_end of 2 s, for ``seconds`` of wall time (the
+    free segment of the old path; its first step, and so where its steps fall against the
+    jump, depends on that t_end: towards 1 s it crosses the end in normal steps)."""
+    v0, mass, c_spool, c_annulus = STALLED
+    calibration = Calibration(inertance_factors=factors(c_spool, c_annulus))
+    run = lumped.simulate(buffer, v0=v0, mass=mass, calibration=calibration)
+    lift = run.events["spool_leaves_seat"]
+    plant = run.plant
+    rtol = lumped.integration.DEFAULT_RTOL
+    solver = LSODA(rhs(plant, SpoolMode.FREE), lift.time_s, lift.state, 2.0, rtol=rtol,
+                   atol=rtol * lumped.integration.atol_scale(plant), max_step=0.01)
+    start, steps, calls = time.perf_counter(), 0, 0
+    while solver.status == "running" and time.perf_counter() - start < seconds:
+        if steps == 1000:
+            calls = solver.nfev
+        solver.step()
+        steps += 1
+    print(f"  without the boundary, LSODA from the lift-off for {seconds:g} s: {steps} steps, "
+          f"t = {1e3 * solver.t:.4f} ms, x = {1e3 * solver.y[0]:.4f} mm, last step "
+          f"{solver.step_size:.3g} s, {(solver.nfev - calls) / max(steps - 1000, 1):.2f} "
+          "right-hand sides a step after the first 1000")
 
 
 def print_difference_noise(buffer) -> None:
@@ -129,9 +156,11 @@ def main(argv=None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--draws", type=int, default=200)
     parser.add_argument("--limit-s", type=float, default=10.0)
+    parser.add_argument("--stall-s", type=float, default=10.0)
     args = parser.parse_args(argv)
     buffer = lumped.load_buffer()
     print_jump(buffer)
+    print_stall(buffer, args.stall_s)
     print_difference_noise(buffer)
     print_sweeps(buffer, args.draws, args.limit_s)
 
