@@ -2,8 +2,10 @@
 
 The spool's stops make the system hybrid: the integration runs in segments, each in one
 contact mode (:class:`lumped.dynamics.SpoolMode`), and an event (lift-off, landing on a stop)
-ends a segment. The compression -> recovery switch (the one-way valve opening) and the maximum
-stroke are recorded as events too; reaching the end of stroke ends the landing, flagged.
+ends a segment. With the Pn -> P1 group's inertance the bore profile's ends end a segment too
+(the right-hand side jumps there; each segment holds one :class:`lumped.plant.BoreRegion`).
+The compression -> recovery switch (the one-way valve opening) and the maximum stroke are
+recorded as events too; reaching the end of stroke ends the landing, flagged.
 """
 from __future__ import annotations
 
@@ -307,9 +309,9 @@ def _bore_events(plant: Plant, region: BoreRegion | None) -> dict:
     There the bore's slope jumps (the taper meets the constant bore), and with it dI_n1/dx of
     the Pn -> P1 group's inertance, its inertial pressure 1/2 (dI_n1/dt) D and both bodies'
     accelerations: the right-hand side is discontinuous across x = end. An integrator that
-    steps over the jump sees it as an enormous Lipschitz constant (LSODA, in its Adams mode,
-    then holds its step at the stability limit of that estimate, ~5e-9 s, for the rest of the
-    landing: docs/model.md, "Oil inertia (optional)"). Each segment therefore holds one region
+    steps over the jump cuts its step to reach it (LSODA's Adams mode cut it to ~5e-9 s, where
+    the round-off of I_n1's central differences held it for the rest of the landing:
+    docs/model.md, "Oil inertia (optional)"). Each segment therefore holds one region
     and its right-hand side the slope of that region, continued a round-off past the end
     (lumped.plant.bore_slope); the crossing is an event and the next segment takes the other
     side's law (a switched system crossed transversally: Hairer, Norsett & Wanner, Solving
