@@ -8,10 +8,12 @@ tests/flow2d/test_discharge.py run through it too."""
 import numpy as np
 import pytest
 
-from flow2d.continuation import (SWEEP_KRYLOV_REYNOLDS_STEP, SWEEP_LINEAR_REYNOLDS, sweep_in_flow,
+from flow2d.continuation import (SWEEP_KRYLOV_REYNOLDS_STEP, SWEEP_LINEAR_REYNOLDS,
+                                 SWEEP_REYNOLDS_STEP, sweep_in_flow,
                                  sweep_steps, with_inlet_flow)
 from flow2d.discharge import OrificeGeometry, orifice_sweep
 from flow2d.discretisation import assemble
+from flow2d.errors import SolverError
 from flow2d.layout import build_layout
 from flow2d.solver import SolverSettings, SteadySequence, System
 
@@ -106,3 +108,41 @@ def test_krylov_sweep_steps_above_the_linear_range_are_at_most_its_step():
     assert all(b - a <= SWEEP_KRYLOV_REYNOLDS_STEP + 1e-9
                for a, b in zip(steps, steps[1:]) if a >= SWEEP_LINEAR_REYNOLDS)
     assert all(b / a <= 3.0 + 1e-12 for a, b in zip(steps, steps[1:]) if a >= 30.0)
+
+
+def test_a_stalled_long_step_goes_on_in_the_short_steps(monkeypatch):
+    """When a long Newton-Krylov step above SWEEP_LINEAR_REYNOLDS stalls (here: made to fail
+    from both of its starts), the sweep goes on from the last solution in steps of at most
+    SWEEP_REYNOLDS_STEP (split further where one stalls: on 8 cells per radius 500 -> 600
+    does) and reaches the same converged answer as the chord Newton's sweep (its C_d to 1e-8,
+    as the sweeps without a stall)."""
+    reynolds = (1.0, 300.0, 600.0)
+    geometry = OrificeGeometry(A, 4 * A, MU, RHO)
+    per_flow = 1.0 / geometry.flow_rate_m3_s(1.0)
+    attempts, original = [], SteadySequence.solve
+
+    def solve(self, problem, initial=None):
+        re = round(problem.conditions["inlet"].flow_rate_m3_s * per_flow, 6)
+        if [a for a, _ in attempts].count(600.0) < 2 and re == 600.0:
+            attempts.append((re, False))
+            raise SolverError("solve stalled at residual 1e-1 (injected)", [1e-1])
+        try:
+            solution = original(self, problem, initial)
+        except SolverError:
+            attempts.append((re, False))
+            raise
+        attempts.append((re, True))
+        return solution
+
+    monkeypatch.setattr(SteadySequence, "solve", solve)
+    krylov = orifice_sweep(geometry, reynolds, 8, 20 * A)
+    monkeypatch.setattr(SteadySequence, "solve", original)
+    chord = orifice_sweep(geometry, reynolds, 8, 20 * A, SolverSettings(frozen_krylov=False))
+    assert krylov.failure is None and chord.failure is None
+    after = attempts[attempts.index((300.0, True)) + 1:]
+    assert after[:3] == [(600.0, False), (600.0, False), (300.0 + SWEEP_REYNOLDS_STEP, True)]
+    solved = [300.0] + [re for re, ok in after if ok]
+    assert solved[-1] == 600.0
+    assert all(b - a <= SWEEP_REYNOLDS_STEP + 1e-9 for a, b in zip(solved, solved[1:]))
+    np.testing.assert_allclose(krylov.discharge_coefficient, chord.discharge_coefficient,
+                               rtol=1e-8)
