@@ -358,3 +358,27 @@ def test_a_landing_across_the_taper_end_with_a_free_spool_finishes(buffer):
                                 t_end=0.2, calibration=Calibration(inertance_factors=factors))
     assert result.events["max_stroke"].stroke_m == pytest.approx(
         reference.events["max_stroke"].stroke_m, rel=3e-6)
+
+
+def test_a_spline_taper_on_the_paper_line_crosses_its_last_knot_as_the_linear_one(buffer):
+    """Knots on the paper's line make the spline the linear taper (lumped.taper): the stalled
+    draw's landing then crosses the last knot as a segment boundary, its slope continued past
+    the knot that of the last piece, and its maximum stroke is the linear taper's (to 3e-6,
+    LSODA's tolerance)."""
+    ann = buffer.annulus
+    knots = np.linspace(0.0, ann.taper_length_m, 5)
+    spline = buffer.with_values({
+        ("annulus", "taper_profile"): "spline", ("annulus", "taper_knot_stroke_m"): tuple(knots),
+        ("annulus", "taper_knot_diameter_m"): tuple(np.linspace(
+            ann.chamber_large_diameter_m, ann.chamber_small_diameter_m, 5))})
+    draw = STALLED_DRAWS["fresh-clone-ci"]
+    result = landing_with_both_groups(spline, *draw)
+    linear = landing_with_both_groups(buffer, *draw)
+    assert result.metrics.energy_residual < 1e-4
+    assert result.events["leaves_taper"].stroke_m == pytest.approx(knots[-1], abs=1e-12)
+    assert result.events["max_stroke"].stroke_m == pytest.approx(
+        linear.events["max_stroke"].stroke_m, rel=3e-6)
+    profile = result.plant.bore_profile
+    line_slope = (ann.chamber_small_diameter_m - ann.chamber_large_diameter_m) / 2 / knots[-1]
+    assert profile.continued_slope(knots[-1] + 1e-3) == pytest.approx(line_slope, rel=1e-9)
+    assert profile.slope(knots[-1] + 1e-3) == 0.0
