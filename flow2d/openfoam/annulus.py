@@ -137,8 +137,8 @@ def annulus_wedge_case(geometry: PassageGeometry, flow_rate_m3_s: float, *,
                        max_iterations: int = ANNULUS_MAX_ITERATIONS,
                        resistance_tolerance: float = DEFAULT_RESISTANCE_TOLERANCE,
                        downstream_bore_radii: float | None = None,
-                       inlet_profile: InletProfile | str = InletProfile.DEVELOPED
-                       ) -> AnnulusWedgeCase:
+                       inlet_profile: InletProfile | str = InletProfile.DEVELOPED,
+                       upstream_bore_radii: float | None = None) -> AnnulusWedgeCase:
     """The wedge case of flow2d's annulus between chambers for ``geometry`` (an annulus
     ``PassageGeometry``: r_i, r_o, L, wall speed) at ``flow_rate_m3_s`` (> 0), on flow2d's mesh
     at ``refine`` (or ``cells_across``); a ``CaseError`` names a bad parameter.
@@ -146,7 +146,9 @@ def annulus_wedge_case(geometry: PassageGeometry, flow_rate_m3_s: float, *,
     ``downstream_bore_radii``: the downstream chamber lengthened to this many bore radii (its
     cells continue flow2d's growth up to MAX_EXTENSION_CELL_IN_BORE_RADII r_o at flow2d's 16
     cells across, in proportion to the cell size elsewhere); None keeps flow2d's (the matched
-    mesh). ``inlet_profile``: ``developed`` (the laminar pipe profile of the bore) or ``plug``."""
+    mesh). ``upstream_bore_radii``: the upstream chamber lengthened likewise (the inlet moved
+    upstream; its pressure line's planes stay at the same fractions of it). ``inlet_profile``:
+    ``developed`` (the laminar pipe profile of the bore) or ``plug``."""
     if not geometry.is_annulus:
         raise CaseError(f"annulus_wedge_case needs the annulus, got passage {geometry.name!r}")
     if not flow_rate_m3_s > 0.0:
@@ -182,9 +184,17 @@ def annulus_wedge_case(geometry: PassageGeometry, flow_rate_m3_s: float, *,
         cap = (MAX_EXTENSION_CELL_IN_BORE_RADII * ro * ANNULUS_BASE_CELLS_ACROSS
                / p["cells_across"])   # refined with the rest of the mesh
         z_nodes = _extended(z_nodes, length + downstream, cap)
+    upstream = lc
+    if upstream_bore_radii is not None and float(upstream_bore_radii) * ro > lc:
+        upstream = float(upstream_bore_radii) * ro
+        cap = (MAX_EXTENSION_CELL_IN_BORE_RADII * ro * ANNULUS_BASE_CELLS_ACROSS
+               / p["cells_across"])
+        z_nodes = tuple(-z for z in reversed(_extended(tuple(-z for z in reversed(z_nodes)),
+                                                       upstream, cap)))
     wedge = WedgeMesh(z_nodes, tuple(map(float, mesh.r_nodes_m)),
-                      (-lc, 0.0, length, length + downstream), (0.0, ri, ro), angle, "annulus")
-    return AnnulusWedgeCase(ri, ro, length, lc, downstream, float(flow_rate_m3_s),
+                      (-upstream, 0.0, length, length + downstream), (0.0, ri, ro), angle,
+                      "annulus")
+    return AnnulusWedgeCase(ri, ro, length, upstream, downstream, float(flow_rate_m3_s),
                             float(geometry.wall_speed_m_s), float(viscosity_Pa_s),
                             float(density_kg_m3), int(p["cells_across"]), wedge, model,
                             max_iterations, float(resistance_tolerance), profile)

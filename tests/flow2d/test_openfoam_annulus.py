@@ -49,6 +49,31 @@ def test_the_wedge_mesh_is_flow2ds_with_the_annulus_patches():
     assert all(name in text for name in ANNULUS_PATCHES)
 
 
+def test_a_longer_upstream_chamber_keeps_flow2ds_nodes_downstream_of_its_start():
+    """``upstream_bore_radii`` moves the inlet upstream (nodes continued with flow2d's growth
+    and capped, as the downstream extension); the mesh from flow2d's chamber start on is
+    unchanged; a length within flow2d's chamber changes nothing; the inlet profile is a
+    choice."""
+    g = geometry(0.02)
+    base = annulus_wedge_case(g, 1e-5, viscosity_Pa_s=MU_Pa_s, density_kg_m3=RHO_kg_m3,
+                              cells_across=8)
+    long = annulus_wedge_case(g, 1e-5, viscosity_Pa_s=MU_Pa_s, density_kg_m3=RHO_kg_m3,
+                              cells_across=8, upstream_bore_radii=80.0, inlet_profile="plug")
+    r_o = R_I_m + GAP_m
+    assert long.chamber_length_m == pytest.approx(80.0 * r_o, rel=1e-12)
+    assert long.mesh.z_nodes_m[0] == pytest.approx(-80.0 * r_o, rel=1e-12)
+    assert long.mesh.z_block_m[0] == long.mesh.z_nodes_m[0]
+    assert long.mesh.z_nodes_m[-len(base.mesh.z_nodes_m):] == base.mesh.z_nodes_m
+    assert np.all(np.diff(long.mesh.z_nodes_m) > 0.0)
+    assert long.inlet_profile.value == "plug" and base.inlet_profile.value == "developed"
+    short = annulus_wedge_case(g, 1e-5, viscosity_Pa_s=MU_Pa_s, density_kg_m3=RHO_kg_m3,
+                               cells_across=8, upstream_bore_radii=1e-3)
+    assert short.mesh == base.mesh and short.chamber_length_m == base.chamber_length_m
+    with pytest.raises(CaseError, match="inlet_profile"):
+        annulus_wedge_case(g, 1e-5, viscosity_Pa_s=MU_Pa_s, density_kg_m3=RHO_kg_m3,
+                           inlet_profile="parabolic")
+
+
 def test_bad_input_is_one_error_naming_the_parameter():
     with pytest.raises(CaseError, match="flow_rate_m3_s"):
         annulus_wedge_case(geometry(0.02), -1.0, viscosity_Pa_s=MU_Pa_s,
