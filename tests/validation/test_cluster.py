@@ -17,8 +17,9 @@ import pytest
 import lumped
 from lumped.batch import simulate_many
 from lumped.errors import ParameterError
-from validation.io.cluster import (BatchError, check_scheduler, run_in_process, run_on_cluster,
-                                   split_cases)
+from validation.io import cluster as cluster_module
+from validation.io.cluster import (BatchError, check_scheduler, deferred_signals, run_in_process,
+                                   run_on_cluster, split_cases)
 
 cloudpickle.register_pickle_by_value(sys.modules[__name__])  # the workers cannot import tests/
 
@@ -47,6 +48,34 @@ def test_a_local_cluster_of_two_workers_gives_the_in_process_table(buffer, refer
     got = run_on_cluster(buffer, split_cases(CASES, 3), "local", jobs=2, progress=False)
     pd.testing.assert_frame_equal(got, reference)
     assert list(got.index) == list(CASES.index) and (got["error"] == "").all()
+
+
+def test_more_batches_than_are_submitted_ahead_keep_their_order(buffer, monkeypatch):
+    """16 one-landing batches with one batch a worker thread submitted ahead (2 at a time):
+    each row is its landing's, in order, as in process."""
+    cases = pd.concat([CASES, CASES.iloc[::-1]], ignore_index=True)
+    monkeypatch.setattr(cluster_module, "QUEUED_BATCHES_PER_THREAD", 1)
+    got = run_on_cluster(buffer, split_cases(cases, 1), "local", jobs=2, progress=False)
+    pd.testing.assert_frame_equal(got, run_in_process(buffer, split_cases(cases, 1)))
+    assert list(got.index) == list(cases.index)
+
+
+def test_a_deferred_ctrl_c_is_raised_where_the_block_checks():
+    """SIGINT inside the block is noted, not raised, until check(); the handler before the
+    block is back after it; an ignored SIGTERM stays ignored."""
+    before = signal.getsignal(signal.SIGINT)
+    previous_term = signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    try:
+        with deferred_signals() as check:
+            os.kill(os.getpid(), signal.SIGINT)
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(0.05)            # the handler runs: nothing raised yet
+            with pytest.raises(KeyboardInterrupt):
+                check()
+            assert signal.getsignal(signal.SIGTERM) is signal.SIG_IGN
+        assert signal.getsignal(signal.SIGINT) is before
+    finally:
+        signal.signal(signal.SIGTERM, previous_term)
 
 
 def _dies_once(marker: Path):

@@ -12,7 +12,11 @@ cluster is used, so ``hpbuffer --help`` stays cheap.
 from __future__ import annotations
 
 import logging
+import os
+import signal
 import sys
+import time
+from contextlib import contextmanager
 from typing import Callable, Sequence
 
 import pandas as pd
@@ -24,6 +28,11 @@ from lumped.parameters import BufferParameters
 
 LOCAL = "local"
 CONNECT_TIMEOUT_S = 10.0
+POLL_S = 0.1
+"""How often the main thread looks for finished batches and for a deferred signal, s."""
+DEFERRED_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+QUEUED_BATCHES_PER_THREAD = 4
+"""Batches submitted ahead per worker thread (:func:`_gather_in_order`)."""
 DEFAULT_BATCH_SIZE = 32
 
 
@@ -82,42 +91,106 @@ def run_on_cluster(buffer: BufferParameters, batches: Sequence[pd.DataFrame], sc
     (buffer, cases) -> table runs on the workers (simulate_many unless a test swaps it)."""
     import distributed  # heavy (tornado, the scheduler): only when a cluster runs
     cluster = None
-    try:
-        if scheduler == LOCAL:
-            cluster = distributed.LocalCluster(n_workers=jobs, threads_per_worker=1,
-                                               processes=True, dashboard_address=None,
-                                               silence_logs=logging.CRITICAL)   # failures are ours to report (BatchError)
-            address = cluster.scheduler_address
-        else:
-            address = scheduler
+    with deferred_signals() as check_signals:
         try:
-            client = distributed.Client(address, timeout=CONNECT_TIMEOUT_S)
-        except (OSError, TimeoutError) as error:
-            raise BatchError(f"--scheduler {scheduler}: cannot connect ({error})") from None
-        with client:
-            return _gather_in_order(client, buffer, batches, batch_function, progress,
-                                    distributed)
+            if scheduler == LOCAL:
+                cluster = distributed.LocalCluster(n_workers=jobs, threads_per_worker=1,
+                                                   processes=True, dashboard_address=None,
+                                                   silence_logs=logging.CRITICAL)   # failures are ours to report (BatchError)
+                address = cluster.scheduler_address
+            else:
+                address = scheduler
+            try:
+                client = distributed.Client(address, timeout=CONNECT_TIMEOUT_S)
+            except (OSError, TimeoutError) as error:
+                raise BatchError(f"--scheduler {scheduler}: cannot connect ({error})") from None
+            with client:
+                table = _gather_in_order(client, buffer, batches, batch_function, progress,
+                                         distributed, check_signals)
+        finally:
+            if cluster is not None:
+                cluster.close()
+        check_signals()   # one noted while the cluster closed
+        return table
+
+
+@contextmanager
+def deferred_signals():
+    """Within the block SIGINT and SIGTERM are noted, not raised; the block calls the yielded
+    ``check()`` where it may stop, and it raises then what the signal would have raised
+    (KeyboardInterrupt; for SIGTERM the previous handler's SystemExit, see
+    validation.cli.termination_as_exit).
+
+    A Dask client waits on its own thread's event loop: an exception raised in the main thread
+    inside one of its blocking calls leaves the client unable to close (Client.close then times
+    out after 20 s, twice, and the TimeoutError replaces the Ctrl-C). Raised between the calls,
+    the client cancels, closes and the cluster stops in a few seconds. A signal ignored before
+    the block stays ignored; outside the main thread nothing is deferred."""
+    noted: list[int] = []
+    previous = {}
+    try:
+        for signum in DEFERRED_SIGNALS:
+            if signal.getsignal(signum) is not signal.SIG_IGN:
+                previous[signum] = signal.signal(signum, lambda number, frame: noted.append(number))
+    except ValueError:  # not the main thread
+        previous = {}
+
+    def check():
+        if noted:
+            _raise_as(noted[0], previous)
+    try:
+        yield check
     finally:
-        if cluster is not None:
-            cluster.close()
+        for signum, handler in previous.items():
+            signal.signal(signum, signal.SIG_DFL if handler is None else handler)
 
 
-def _gather_in_order(client, buffer, batches, batch_function, progress, distributed):
-    # the buffer travels with each task (a few kB): scattered data would die with its worker
-    futures = [client.submit(batch_function, buffer, batch, pure=False, key=f"landings-{i}")
-               for i, batch in enumerate(batches)]
-    index = {future.key: i for i, future in enumerate(futures)}
+def _raise_as(signum: int, previous: dict) -> None:
+    """Act on ``signum`` as its handler before the deferral would have."""
+    handler = previous.get(signum)
+    if callable(handler):
+        handler(signum, None)          # default_int_handler: KeyboardInterrupt
+    if signum == signal.SIGINT:
+        raise KeyboardInterrupt
+    signal.signal(signum, signal.SIG_DFL)
+    os.kill(os.getpid(), signum)        # the default action: the process ends
+    raise SystemExit(128 + signum)
+
+
+def _gather_in_order(client, buffer, batches, batch_function, progress, distributed,
+                     check_signals=lambda: None) -> pd.DataFrame:
+    """The batches' tables in the batches' order, at most QUEUED_BATCHES_PER_THREAD batches a
+    worker thread submitted ahead (more as they finish): thousands of tasks submitted at once
+    keep the scheduler deserialising them for tens of seconds, deaf to a cancel and to the
+    client's close (a Ctrl-C then took 45 s). ``check_signals`` is called between waits."""
+    window = QUEUED_BATCHES_PER_THREAD * max(1, sum(client.nthreads().values()))
+    submitted = []
+
+    def submit(i):
+        # the buffer travels with each task (a few kB): scattered data would die with its worker
+        submitted.append(client.submit(batch_function, buffer, batches[i], pure=False,
+                                       key=f"landings-{i}"))
+        return submitted[-1]
+    finished = distributed.as_completed([submit(i) for i in range(min(window, len(batches)))])
+    index = {future.key: i for i, future in enumerate(submitted)}
     tables = [None] * len(batches)
     bar = _bar(batches, progress)
     try:
-        for future in distributed.as_completed(futures):
-            if future.status != "finished":
-                raise _failure(futures, batches, distributed)
-            i = index[future.key]
-            tables[i] = _checked(future.result(), i, batches)
-            bar.update(len(batches[i]))
+        while not finished.is_empty():
+            for future in finished.next_batch(block=False):
+                if future.status != "finished":
+                    raise _failure(submitted, batches, distributed)
+                i = index[future.key]
+                tables[i] = _checked(future.result(), i, batches)
+                bar.update(len(batches[i]))
+                if len(submitted) < len(batches):
+                    finished.add(submit(len(submitted)))
+                    index[submitted[-1].key] = len(submitted) - 1
+            check_signals()
+            if not finished.has_ready():
+                time.sleep(POLL_S)
     except BaseException:  # Ctrl-C, SIGTERM, a failed batch: drop what is still queued
-        client.cancel(futures)
+        client.cancel(submitted)
         raise
     finally:
         bar.close()
