@@ -63,12 +63,13 @@ slots of the splits' warm start (lumped.split.SplitMemory) and of a failed split
  L_VALVE, MEMORY_FLOW, MEMORY_DROP, MEMORY_EXPONENT, MEMORY_SHARE, SPLIT_FAILED,
  REAL_GAS, GAS_MASS, WALL_TEMPERATURE, TIME_CONSTANT, INTERNAL_ENERGY0, TABLE_FAILED,
  OIL, OIL_OFFSET, K_OIL, AIR_FRACTION, OIL_REFERENCE_PRESSURE, OIL_DENSITY, LOWER_VOLUME0,
- INNER_VOLUME0, UPPER_VOLUME0, OIL_P0) = range(len(PARAMETER_FIELDS) + 26)
-PARAMETER_SIZE = OIL_P0 + 1
+ INNER_VOLUME0, UPPER_VOLUME0, OIL_P0, MEMORY_GAP) = range(len(PARAMETER_FIELDS) + 27)
+PARAMETER_SIZE = MEMORY_GAP + 1
 """After SPLIT_FAILED: the real gas (REAL_GAS a flag, the charge's mass, the wall's
 temperature, tau, u at touchdown; lumped.gas_spring.RealGasCharge), the slot of a state
 outside the gas's table, and compressible oil (OIL a flag, the index of its first state P2,
-lumped.chambers.OilChambers' fields). The integrator's vector is the landing's parameter vector followed
+lumped.chambers.OilChambers' fields), and the per-landing slot of the annulus' last flow
+(:func:`_gap_flow`'s warm start; NaN: none yet). The integrator's vector is the landing's parameter vector followed
 by the batch's table of nitrogen (:mod:`lumped.gas_table`; empty without the real gas)."""
 TABLE_START = PARAMETER_SIZE
 
@@ -211,6 +212,7 @@ def parameter_vector(plant: Plant) -> np.ndarray:
                 (holes.inner_holes, holes.flow_hole, holes.spool_holes, holes.one_way_valve)):
             out[d], out[n], out[length] = hole_set.diameter_m, hole_set.count, hole_set.length_m
     out[MEMORY_EXPONENT], out[MEMORY_SHARE] = 2.0, 0.5     # lumped.split.SplitMemory()
+    out[MEMORY_GAP] = np.nan
     charge = plant.real_gas
     if charge is not None:
         out[REAL_GAS], out[GAS_MASS] = 1.0, charge.mass_kg
@@ -502,13 +504,30 @@ def _pressure_driven(p, p2, pn, p1, r_i, r_o, length, vh, q_couette, out):
 @_jit
 def _gap_flow(p, r_i, r_o, length, vh, dp, couette, conductance):
     """lumped.split.gap_flow: the annulus' flow (m^3/s) at the drop ``dp`` (Pa), the root of
-    its drop law in the same bracket from the laminar annulus' guess."""
+    its drop law in the same bracket and to the same tolerance, started from the landing's last
+    root (p[MEMORY_GAP]) where the bracket holds it, else from the laminar annulus' guess as
+    lumped.split starts. The evaluations of a landing follow each other closely (a step's
+    stages, the Jacobian's differences, the events' and peaks' searches), so the last root is
+    within a few Newton steps, where the laminar guess lies 10-1000 times off in turbulent
+    flow (seven halvings and more before Newton's quadratic convergence). The root is
+    polished by one more Newton step (kept where it stays in the bracket): the root's
+    tolerance (1e-13 of the bracket, up to 1e-11 of the flow) would otherwise differ between
+    neighbouring evaluations started from different guesses, and the Jacobian's differences
+    (1.5e-8 of a state) amplify that to 1e-3 (RODAS then took up to 50 % more steps)."""
     geometry = np.array([r_i, r_o, length, vh])
     byproducts = np.empty(3)
     lo = min(0.0, couette) + conductance * min(dp, 0.0)
     hi = max(0.0, couette) + conductance * max(dp, 0.0)
-    return _monotone_root(p, GAP, geometry, dp, lo, hi, conductance * dp + couette, hi - lo,
-                          byproducts)
+    guess = conductance * dp + couette
+    if lo <= p[MEMORY_GAP] <= hi:       # False for NaN (none yet)
+        guess = p[MEMORY_GAP]
+    q = _monotone_root(p, GAP, geometry, dp, lo, hi, guess, hi - lo, byproducts)
+    r, slope = _split_residual(p, GAP, q, geometry, dp, byproducts)
+    polished = q - r / slope
+    if lo <= polished <= hi:
+        q = polished
+    p[MEMORY_GAP] = q
+    return q
 
 
 @_jit
@@ -832,6 +851,25 @@ PEAK_OUT = (FORCE_MAX, OVERLOAD_MAX, SPOOL_TRAVEL_MAX, SPOOL_SPEED_MAX, RE_SPOOL
 
 
 @_jit
+def _turns_inside(p, c, mode, y_old, h, q, theta_end, start_value, end_value, y, net):
+    """Whether peak column ``c`` rises out of the step's start and falls into its end (its
+    values PEAK_TIME_TOL_S inside each end, on the dense output, against the end values
+    ``start_value``, ``end_value``): only then does a column with at most one extremum in the
+    step (what the golden section assumes) peak inside it above both ends. A column that
+    rises or falls through the step, or is flat there (a closed valve's zero), peaks at an
+    end, which the samples hold; two evaluations instead of the search's twenty-odd. A step
+    no longer than twice PEAK_TIME_TOL_S has no interior to search."""
+    theta = PEAK_TIME_TOL_S / h
+    if 2.0 * theta >= theta_end:
+        return False
+    _dense(y_old, h, q, theta, y)
+    if not _peak_value(p, c, y, mode, net) > start_value:
+        return False
+    _dense(y_old, h, q, theta_end - theta, y)
+    return _peak_value(p, c, y, mode, net) > end_value
+
+
+@_jit
 def _locate_peaks(p, mode, t_old, y_old, h, q, theta_end, start, end, out, y, net):
     """Search the step (to ``theta_end``) for an interior peak of each peak column whose end
     values ``start``, ``end`` lie near its running maximum; fold a peak that beats both ends
@@ -842,6 +880,8 @@ def _locate_peaks(p, mode, t_old, y_old, h, q, theta_end, start, end, out, y, ne
         best = out[PEAK_OUT[c]]
         ends = max(start[c], end[c])
         if ends < best - PEAK_WINDOW * abs(best):
+            continue
+        if not _turns_inside(p, c, mode, y_old, h, q, theta_end, start[c], end[c], y, net):
             continue
         theta, value = _peak_in_step(p, c, mode, t_old, y_old, h, q, theta_end, y, net)
         if value > ends:
@@ -959,12 +999,21 @@ not); so does a step shortened below round-off after such an attempt."""
 def _jacobian(p, y, f0, mode, atol, rtol, jac, y_shift, f_shift, net):
     """df/dy at ``y`` (``f0`` = f(y)) by forward differences into ``jac`` (column j: state j
     moved by sqrt(eps) of max(|y_j|, atol_j / rtol)); the quadratures (the dissipated energy,
-    the heat given to the wall), which no rate depends on, have zero columns."""
+    the heat given to the wall), which no rate depends on, have zero columns. The body's
+    speed v enters only dx/dt = v and the lower chamber's dP2/dt = K_eff(P2) / V_2 (A v - ...)
+    (:func:`_oil_rates`; the chambers' flows are pressure-driven), so its column is that
+    formula's derivative, exact, without an evaluation."""
     n = y.shape[0]
     y_shift[:] = y
     for j in range(n):
         if j == 4 or (j == 6 and p[REAL_GAS] != 0.0):
             jac[:, j] = 0.0
+            continue
+        if j == 1:
+            jac[:, j] = 0.0
+            o = int(p[OIL_OFFSET])
+            jac[0, j] = 1.0
+            jac[o, j] = _oil_modulus(p, y[o]) / (p[LOWER_VOLUME0] - p[AREA] * y[0]) * p[AREA]
             continue
         delta = JACOBIAN_STEP * max(abs(y[j]), atol[j] / rtol)
         y_shift[j] = y[j] + delta
