@@ -85,7 +85,9 @@ MODE_NAMES = ("seated", "free", "at_top")
 NET_SIZE = 23
 
 # What a landing's run gives (:func:`integrate_many`), by index: status, the last instant and
-# state, the first maximum stroke, the running maxima and quadratures of the samples.
+# state, the first maximum stroke, the running maxima and quadratures of the samples (WORK,
+# the buffer's work, up to the first maximum stroke only: lumped.batch takes the work at
+# that event from its state and this quadrature only for a landing that has none).
 (STATUS, T_LAST, X_LAST, V_LAST, XH_LAST, VH_LAST, E_LAST, MODE_LAST, MS_FOUND, MS_T, MS_X,
  MS_V, MS_XH, MS_VH, MS_E, FORCE_MAX, T_FORCE_MAX, P_GAS_MAX, P_LOWER_MAX, OVERLOAD_MAX,
  SPOOL_TRAVEL_MAX, SPOOL_SPEED_MAX, RE_DAMPING, RE_FLOW, RE_SPOOL, RE_ANNULUS, RE_VALVE,
@@ -1293,8 +1295,9 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
                 _peak_values(p, y_new, mode, net, end)
                 _locate_peaks(p, mode, t, y, h, q, theta_end, start, end, out, y_event,
                               scratch)
-                out[WORK] += _step_work(p, mode, y, h, q, theta_end, start[0], end[0],
-                                        y_new[1], y_event, scratch)
+                if out[MS_FOUND] == 0.0:     # the work is needed only without one
+                    out[WORK] += _step_work(p, mode, y, h, q, theta_end, start[0], end[0],
+                                            y_new[1], y_event, scratch)
                 t = t_terminal
                 y[:] = y_new
                 _sample_state(p, t, y, mode, net, out)
@@ -1304,8 +1307,9 @@ def integrate_landing(p, y_start, mode, t_end, rtol, max_step, a_tab, b_tab, e_t
                 break
             _peak_values(p, y_new, mode, net, end)
             _locate_peaks(p, mode, t, y, h, q, 1.0, start, end, out, y_event, scratch)
-            out[WORK] += _step_work(p, mode, y, h, q, 1.0, start[0], end[0], y_new[1], y_event,
-                                    scratch)
+            if out[MS_FOUND] == 0.0:
+                out[WORK] += _step_work(p, mode, y, h, q, 1.0, start[0], end[0], y_new[1],
+                                        y_event, scratch)
             _sample(p, t_new, y_new, net, out)
             start[:] = end
             t = t_new

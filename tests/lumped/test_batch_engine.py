@@ -35,7 +35,8 @@ from lumped.energy import gas_energy, mechanical_energy, stored_energy_J
 from lumped.network import network
 from lumped.fit import PHYSICAL_FITTED
 from lumped.plant import build_plant
-from lumped.split import GapGeometry, SplitMemory, inner_split, spool_group_split
+from lumped.split import (SPLIT_TOLERANCE, GapGeometry, SplitMemory, gap_drop, gap_flow,
+                          inner_split, spool_group_split)
 
 AGREEMENT = 1e-3
 ROUND_OFF = 1e-9
@@ -404,6 +405,39 @@ def test_a_landing_that_leaves_the_gas_table_fails_clearly(real_gas_buffer, monk
     assert "left its table" in out[ERROR_COLUMN].iloc[0]
     with pytest.raises(lumped.IntegrationError, match="table"):
         simulate_many(real_gas_buffer, cases, engine="compiled", keep_errors=False)
+
+
+def test_compiled_gap_flow_from_the_last_root_matches_lumped_split():
+    """Compressible oil's annulus flow at a given drop, started from the landing's last root
+    (p[MEMORY_GAP]) and polished by one Newton step, against lumped.split.gap_flow (started
+    from the laminar annulus each time) along a walk of drops and wall speeds such as a
+    landing's evaluations make (neighbouring drops, the Jacobian's 1.5e-8 differences, jumps
+    with a change of sign): the same root within lumped.split's tolerance (SPLIT_TOLERANCE of
+    its bracket, the laminar annulus' flow, 10-1000 times the root in turbulent flow), and the
+    drop law (lumped.passages' kernel) at the compiled root gives back the drop within 1e-12."""
+    plant = build_plant(lumped.load_buffer(PHYSICAL_PATH))
+    params = compiled.parameter_vector(plant)
+    rho, mu = plant.density_kg_m3, plant.viscosity_Pa_s
+    rng = np.random.default_rng(44)
+    dp = 1e5
+    for step in range(400):
+        if step % 50 == 0:          # a jump: another drop of the other sign, another gap
+            dp = -dp * 10.0 ** rng.uniform(-2.0, 2.0)
+            gap = GapGeometry(plant.guide_radius_m, rng.uniform(0.0400, 0.06),
+                              plant.annulus_l0_m + rng.uniform(0.0, plant.spool_travel_m),
+                              rng.uniform(-3.0, 3.0))
+        dp *= 1.0 + (1.5e-8 if step % 3 else rng.uniform(-0.05, 0.05))
+        vh = gap.wall_speed_m_s
+        couette = compiled._couette(gap.inner_radius_m, gap.outer_radius_m, vh)
+        conductance = compiled._annulus_conductance(gap.inner_radius_m, gap.outer_radius_m,
+                                                    gap.length_m, mu)
+        got = compiled._gap_flow(params, *gap, dp, couette, conductance)
+        expected = gap_flow(gap, dp, couette, conductance, rho, mu, (0, 0, 0, 0))
+        bracket = abs(couette) + conductance * abs(dp)     # lumped.split's root tolerance
+        assert abs(got - expected) <= 10.0 * SPLIT_TOLERANCE * bracket, step
+        assert gap_drop(gap, got, rho, mu)[0] == pytest.approx(dp, rel=1e-12), step
+        assert params[compiled.MEMORY_GAP] == got
+    assert params[compiled.SPLIT_FAILED] == 0.0
 
 
 def test_compiled_compressible_oil_rates_match_the_scalar_rhs():
