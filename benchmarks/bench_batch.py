@@ -4,12 +4,14 @@ side in one run (interleaved repeats, medians), on the same seeded random landin
 the physical model's orifice law with rigid oil and the polytrope (the holes and gas column
 of data/buffer_physical.toml's refit, as benchmarks/bench_physical.py's "orifice law (rigid,
 polytrope)"; its default rtol 1e-7), the same with data/buffer_physical.toml's real gas (rigid
-oil), and data/buffer_physical.toml itself (compressible oil: ``engine="auto"`` runs it by the
-reference path, so its ratio is the batch's overhead, about 1x).
+oil), and data/buffer_physical.toml itself (orifice law, real gas, compressible oil: RODAS in
+the compiled engine against simulate's LSODA, rtol 1e-7).
 
     .venv/bin/python benchmarks/bench_batch.py                  # 40 landings, 5 repeats
-    .venv/bin/python benchmarks/bench_batch.py --count 100 --repeat 5 --orifice-count 20 \
-        --real-gas-count 20 --physical-count 2
+    .venv/bin/python benchmarks/bench_batch.py --count 100 --orifice-count 20 \
+        --real-gas-count 20 --physical-count 4 --repeat 5      # README's figures
+    .venv/bin/python benchmarks/bench_batch.py --count 0 --orifice-count 0 \
+        --real-gas-count 0 --physical-count 4 --repeat 3       # one model alone (a count 0)
 
 Printed: each model's and engine's median landings per second, compiled over sequential for
 each model, and the cost of an orifice-law landing over a laminar one in each engine. The
@@ -57,11 +59,12 @@ def models() -> dict:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--count", type=int, default=40, help="paper-model landings a repeat")
+    parser.add_argument("--count", type=int, default=40,
+                        help="paper-model landings a repeat (0: none)")
     parser.add_argument("--orifice-count", type=int, default=10,
-                        help="orifice-law landings a repeat")
+                        help="orifice-law landings a repeat (0: none)")
     parser.add_argument("--real-gas-count", type=int, default=10,
-                        help="real-gas landings (rigid oil) a repeat")
+                        help="real-gas landings (rigid oil) a repeat (0: none)")
     parser.add_argument("--physical-count", type=int, default=1,
                         help="data/buffer_physical.toml landings a repeat (0: none)")
     parser.add_argument("--repeat", type=int, default=5)
