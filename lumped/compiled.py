@@ -69,8 +69,9 @@ PARAMETER_SIZE = MEMORY_GAP + 1
 temperature, tau, u at touchdown; lumped.gas_spring.RealGasCharge), the slot of a state
 outside the gas's table, and compressible oil (OIL a flag, the index of its first state P2,
 lumped.chambers.OilChambers' fields), and the per-landing slot of the annulus' last flow
-(:func:`_gap_flow`'s warm start; NaN: none yet). The integrator's vector is the landing's parameter vector followed
-by the batch's table of nitrogen (:mod:`lumped.gas_table`; empty without the real gas)."""
+(:func:`_gap_flow`'s warm start; NaN: none yet). The integrator's vector is the landing's
+parameter vector followed by the batch's table of nitrogen (:mod:`lumped.gas_table`; empty
+without the real gas)."""
 TABLE_START = PARAMETER_SIZE
 
 # Spool contact modes (lumped.dynamics.SpoolMode) as codes.
