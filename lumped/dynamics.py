@@ -24,9 +24,8 @@ lands with a perfectly inelastic impact (events of the integrator).
 """
 from __future__ import annotations
 
-import dataclasses
-from dataclasses import dataclass
 from enum import StrEnum
+from typing import NamedTuple
 
 from lumped.energy import kinetic_energy
 from lumped.network import NetworkState, network
@@ -50,9 +49,9 @@ def spool_free_force(plant: Plant, net: NetworkState, x_h: float) -> float:
             - plant.spring_N_m * (plant.preload_m + x_h) + net.spool_wall_force_N)
 
 
-@dataclass(frozen=True, slots=True)
-class Accelerations:
-    """The bodies' accelerations at one state and the network that drives them.
+class Accelerations(NamedTuple):
+    """The bodies' accelerations at one state and the network that drives them (an immutable
+    record: a named tuple, built at every right-hand side).
 
     Attributes
     ----------
@@ -111,8 +110,8 @@ def _with_inertia(plant: Plant, net: NetworkState, a: float, group_dp: float) ->
     group and by the Pn -> P1 group's ``group_dp`` (Pa), Pn by ``group_dp``."""
     if plant.inertance_inner_kg_m4 == 0.0 and group_dp == 0.0:
         return net
-    return dataclasses.replace(
-        net, p_lower_Pa=net.p_lower_Pa + plant.inertance_inner_kg_m4 * plant.area_m2 * a
+    return net._replace(
+        p_lower_Pa=net.p_lower_Pa + plant.inertance_inner_kg_m4 * plant.area_m2 * a
         + group_dp, p_inner_Pa=net.p_inner_Pa + group_dp)
 
 

@@ -20,7 +20,6 @@ passage's flow follows from its own pressure drop (:mod:`lumped.chambers`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import NamedTuple
 
 from lumped import chambers as oil_chambers
@@ -41,9 +40,10 @@ class PhysicalFlows(NamedTuple):
     mass_flow_inner_upper_kg_s: float = math.nan
 
 
-@dataclass(frozen=True, slots=True)
-class NetworkState:
-    """The hydraulic network at one state (incompressible oil, quasi-steady passages).
+class NetworkState(NamedTuple):
+    """The hydraulic network at one state (incompressible oil, quasi-steady passages); an
+    immutable record (a named tuple: built at every right-hand side, where a frozen
+    dataclass's field-by-field __init__ cost a tenth of a landing; copy with ``_replace``).
 
     Attributes
     ----------

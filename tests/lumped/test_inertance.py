@@ -1,7 +1,6 @@
 """The optional oil inertance of the P2 -> Pn holes: Newton's second law of a rigid oil column,
 the added mass it puts on the body, the oil's kinetic energy, the energy balance of a landing
 with it, the defaults (off) and the calibration file's errors."""
-import dataclasses
 import math
 
 import numpy as np
@@ -57,7 +56,7 @@ def test_inertial_pressure_is_newton_for_the_hole_group(buffer, plant):
     hole_acceleration = one.area_m2 * acc.acceleration_m_s2 / hole_area_sum(buffer)
     newton = buffer.oil.density_kg_m3 * buffer.inner_holes.length_m * hole_acceleration
     assert net.p_lower_Pa - quasi.p_lower_Pa == pytest.approx(newton, rel=1e-12)
-    assert dataclasses.replace(net, p_lower_Pa=quasi.p_lower_Pa) == quasi  # only P2 changes
+    assert net._replace(p_lower_Pa=quasi.p_lower_Pa) == quasi  # only P2 changes
 
 
 def test_inertance_is_an_added_mass_on_the_body(buffer, plant):
