@@ -78,6 +78,22 @@ def test_a_deferred_ctrl_c_is_raised_where_the_block_checks():
         signal.signal(signal.SIGTERM, previous_term)
 
 
+def test_a_deferred_signal_goes_to_the_handler_before_the_block_once():
+    """A handler of its own (here one that counts) is called once, at the first check()."""
+    calls = []
+    previous = signal.signal(signal.SIGTERM, lambda signum, frame: calls.append(signum))
+    try:
+        with deferred_signals() as check:
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(0.05)
+            assert calls == []
+            check()
+            check()
+        assert calls == [signal.SIGTERM]
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def _dies_once(marker: Path):
     def batch(buffer, cases):
         if 3.0 in set(cases["v0"]) and not marker.exists():  # the first batch, its first run

@@ -137,7 +137,7 @@ def deferred_signals():
 
     def check():
         if noted:
-            _raise_as(noted[0], previous)
+            _act_on(noted.pop(0), previous)
     try:
         yield check
     finally:
@@ -145,16 +145,16 @@ def deferred_signals():
             signal.signal(signum, signal.SIG_DFL if handler is None else handler)
 
 
-def _raise_as(signum: int, previous: dict) -> None:
-    """Act on ``signum`` as its handler before the deferral would have."""
-    handler = previous.get(signum)
+def _act_on(signum: int, previous: dict) -> None:
+    """Do what ``signum``'s handler before the deferral would have done: call it (Python's
+    default_int_handler raises KeyboardInterrupt, termination_as_exit's SystemExit), or, for
+    the default action (SIG_DFL, or None: set outside Python), deliver it again undeferred."""
+    handler = previous[signum]
     if callable(handler):
-        handler(signum, None)          # default_int_handler: KeyboardInterrupt
-    if signum == signal.SIGINT:
-        raise KeyboardInterrupt
+        handler(signum, None)
+        return
     signal.signal(signum, signal.SIG_DFL)
-    os.kill(os.getpid(), signum)        # the default action: the process ends
-    raise SystemExit(128 + signum)
+    os.kill(os.getpid(), signum)
 
 
 def _gather_in_order(client, buffer, batches, batch_function, progress, distributed,
